@@ -1,0 +1,1 @@
+"""BSDFs: `phong` (the brief's Phong material with mirror reflectivity) and `passthrough`."""

@@ -1,0 +1,1 @@
+"""Integrators: `whitted`, the Whitted-style recursive ray tracer."""

@@ -1,0 +1,94 @@
+"""
+Procedural checker on world coordinates (:monosp:`checker3d`)
+-------------------------------------------------------------
+
+.. list-table::
+ * - Parameter
+   - Type
+   - Description
+   - Default
+ * - color0
+   - rgb
+   - Colour where the cell index sum is even.
+   - (0, 0, 0)
+ * - color1
+   - rgb
+   - Colour where it is odd.
+   - (0.8, 0, 0.8)
+ * - axes
+   - string
+   - The two world axes (a, b) of the pattern, as letters.
+   - "yz"
+ * - scale
+   - float
+   - Cell size in world units (> 0).
+   - 1
+ * - rounding
+   - string
+   - "trunc": C's int() (toward zero), exactly the brief; "floor": a seamless checker.
+   - "trunc"
+
+The brief's procedural pattern, on the world coordinates of the hit point p, with
+A = p[a] / scale and B = p[b] / scale::
+
+    trunc:  i = int(A) + int(B)           (C++: ((int(y) + int(z)) % 2 == 0) -> color0)
+    floor:  i = floor(A) + floor(B)
+    colour = color0 if i is even else color1
+
+With "trunc" the cells touching 0 are twice as wide (int() maps (-1, 1) to 0), as in the brief's
+picture; "floor" gives equal cells everywhere. Cell indices are exact for |A|, |B| < 2^23.
+
+.. code-block:: xml
+
+    <texture type="checker3d" name="diffuse_reflectance">
+        <string name="axes" value="yz"/>
+        <string name="rounding" value="trunc"/>
+    </texture>
+"""
+
+import drjit as dr
+import mitsuba as mi
+
+from .. import params
+
+
+def define():
+    class Checker3d(mi.Texture):
+        __doc__ = __doc__
+
+        def __init__(self, props):
+            super().__init__(props)
+            self.color0 = params.colour(props, "checker3d", "color0", 0.0)
+            self.color1 = params.colour(props, "checker3d", "color1", [0.8, 0.0, 0.8])
+            self.axis_a, self.axis_b = params.axes(props, "checker3d", "axes", "yz")
+            self.scale = params.number(props, "checker3d", "scale", 1.0, minimum=0.0, exclusive=True)
+            self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
+            params.reject_unknown(props, "checker3d")
+
+        def odd(self, p):
+            """True where the cell index sum at world points p is odd (colour1)."""
+            round_cell = dr.trunc if self.rounding == "trunc" else dr.floor
+            index = round_cell(p[self.axis_a] / self.scale) + round_cell(p[self.axis_b] / self.scale)
+            # The parity of a float integer, exact below 2^24 and free of int overflow.
+            return dr.abs(index - 2.0 * dr.floor(0.5 * index)) > 0.5
+
+        def eval(self, si, active=True):
+            return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
+
+        def eval_1(self, si, active=True):
+            return dr.mean(self.eval(si, active))
+
+        def mean(self):
+            return 0.5 * float(dr.mean(self.color0 + self.color1))
+
+        def is_spatially_varying(self):
+            return True
+
+        def traverse(self, callback):
+            pass
+
+        def to_string(self):
+            return (f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
+                    f"rounding={self.rounding}, color0={list(self.color0)}, color1={list(self.color1)}]")
+
+    return Checker3d

@@ -1,0 +1,84 @@
+"""
+Sphere image mapping by arcsine (:monosp:`spheremap`)
+-----------------------------------------------------
+
+.. list-table::
+ * - Parameter
+   - Type
+   - Description
+   - Default
+ * - image
+   - texture
+   - The image: a nested ``bitmap`` texture named "image" (its filter and wrap mode apply) ...
+   - required, or:
+ * - filename
+   - string
+   - ... the path of an image file, loaded as a default ``bitmap`` (bilinear, repeat).
+   -
+
+The brief's mapping for a textured sphere, from the unit world-space shading normal n at the hit
+point (outward for a sphere)::
+
+    s = asin(n.x) / pi + 0.5        t = asin(n.y) / pi + 0.5
+
+n.x and n.y are clamped to [-1, 1] first: a normalised vector can exceed 1 by a rounding error and
+asin of that is NaN. The image is looked up at Mitsuba uv = (s, 1 - t), so the top of the image is
+at the sphere's +y pole. The mapping ignores n.z: the front and back hemispheres (along z) show
+the same image, mirrored -- that is the brief's formula, not an error here.
+
+.. code-block:: xml
+
+    <shape type="sphere">
+        <bsdf type="phong">
+            <texture type="spheremap" name="diffuse_reflectance">
+                <string name="filename" value="textures/earth.png"/>
+            </texture>
+        </bsdf>
+    </shape>
+"""
+
+import drjit as dr
+import mitsuba as mi
+
+from .. import params
+
+
+def define():
+    class Spheremap(mi.Texture):
+        __doc__ = __doc__
+
+        def __init__(self, props):
+            super().__init__(props)
+            self.image = params.image(props, "spheremap")
+            params.reject_unknown(props, "spheremap")
+
+        @staticmethod
+        def uv(n):
+            """The brief's (s, t) for unit normals n."""
+            # Clamp before asin: |n.x| may exceed 1 by rounding, and asin(1 + 1e-7) is NaN.
+            s = dr.asin(dr.clip(n.x, -1.0, 1.0)) / dr.pi + 0.5
+            t = dr.asin(dr.clip(n.y, -1.0, 1.0)) / dr.pi + 0.5
+            return mi.Point2f(s, t)
+
+        def eval(self, si, active=True):
+            st = self.uv(si.sh_frame.n)
+            lookup = mi.SurfaceInteraction3f(si)
+            lookup.uv = mi.Point2f(st.x, 1.0 - st.y)  # the top of the image at the +y pole
+            return self.image.eval(lookup, active)
+
+        def eval_1(self, si, active=True):
+            return dr.mean(self.eval(si, active))
+
+        def mean(self):
+            return self.image.mean()
+
+        def is_spatially_varying(self):
+            return True
+
+        def traverse(self, callback):
+            callback.put("image", self.image, mi.ParamFlags.NonDifferentiable)
+
+        def to_string(self):
+            return f"Spheremap[image={self.image}]"
+
+    return Spheremap
