@@ -9,6 +9,7 @@ error, not a silently ignored default.
 from __future__ import annotations
 
 import math
+import os
 
 import mitsuba as mi
 
@@ -106,10 +107,10 @@ def image(props, plugin: str) -> mi.Texture:
     filename = props.get("filename")
     if not isinstance(filename, str):
         fail(plugin, "filename", "must be a string")
-    resolved = mi.Thread.thread().file_resolver().resolve(filename)
-    if not resolved.exists():
+    resolved = str(mi.Thread.thread().file_resolver().resolve(filename))
+    if not os.path.isfile(resolved):
         fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
-    return mi.load_dict({"type": "bitmap", "filename": str(resolved)})
+    return mi.load_dict({"type": "bitmap", "filename": resolved})
 
 
 def reject_unknown(props, plugin: str) -> None:

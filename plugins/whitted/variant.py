@@ -93,6 +93,7 @@ def activate(requested: str | None = None) -> tuple[str, str | None]:
 
     current = mi.variant()
     if requested is None and current is not None:
+        check(current)  # set by the caller: still refuse one that would abort
         return current, None
     variant, warning = choose(requested)
     if current != variant:

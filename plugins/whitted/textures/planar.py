@@ -13,7 +13,7 @@ Planar mapping texture (:monosp:`planar`)
    - "xz"
  * - min
    - point
-   - (a1, b1): the world coordinates mapped to s = 0 and t = 0 (x and y of the point; z unused).
+   - (a1, b1): the world coordinates mapped to s = 0 and t = 0 (x and y of the point; its z is required by the XML format and unused).
    - (0, 0)
  * - max
    - point
@@ -41,8 +41,8 @@ shape can carry it; it is meant for planes.
 
     <texture type="planar" name="diffuse_reflectance">
         <string name="axes" value="xz"/>
-        <point name="min" x="-20" y="-60"/>
-        <point name="max" x="20" y="-20"/>
+        <point name="min" x="-20" y="-60" z="0"/>
+        <point name="max" x="20" y="-20" z="0"/>
         <string name="filename" value="textures/floor.png"/>
     </texture>
 """

@@ -1,0 +1,113 @@
+"""The ``whitted`` command.
+
+    whitted render SCENE [-o OUT.exr] [--size WxH] [--spp N | --aa N] [--max-depth D]
+                         [--variant V] [--engine mitsuba|reference]
+    whitted effects SCENE [--json] [--variant V]
+
+``render`` writes OUT.exr (linear float32) and OUT.png (sRGB 8-bit) beside it (default
+out/<scene name>.exr), each under a temporary name then renamed, and prints one statistics line.
+``effects`` prints what the whitted integrator will simulate for the scene.
+
+A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2;
+Ctrl-C is exit status 130. Neither leaves a partial output file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from pathlib import Path
+
+from .errors import WhittedError
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="whitted", description="A classic Whitted ray tracer on Mitsuba 3.")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    render = commands.add_parser("render", help="render a scene to EXR + PNG")
+    render.add_argument("scene", help="Mitsuba XML scene file")
+    render.add_argument("-o", "--output", help="output .exr (the .png is written beside it); "
+                                               "default out/<scene name>.exr")
+    render.add_argument("--size", help="image size WIDTHxHEIGHT (overrides the scene's width/height)")
+    render.add_argument("--spp", type=int, help="samples per pixel (overrides the scene's spp)")
+    render.add_argument("--aa", type=int, help="n: n x n supersampling at the sub-cell centres (spp = n^2)")
+    render.add_argument("--max-depth", type=int, help="surface interactions per branch (overrides max_depth)")
+    render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
+    render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
+                        help="mitsuba (the plugins) or reference (the numpy tracer)")
+
+    effects = commands.add_parser("effects", help="print the effects the integrator will simulate")
+    effects.add_argument("scene")
+    effects.add_argument("--json", action="store_true", help="print the Effects record as JSON")
+    effects.add_argument("--variant")
+    return parser
+
+
+def _default_output(scene: str) -> Path:
+    out = Path("out")
+    out.mkdir(exist_ok=True)
+    return out / (Path(scene).stem + ".exr")
+
+
+def command_render(args) -> int:
+    from .images import output_paths, save_render
+    from .render import render_file
+
+    output = Path(args.output) if args.output else _default_output(args.scene)
+    output_paths(output)  # check the name and folder before spending time on the render
+    image, stats = render_file(args.scene, size=args.size, spp=args.spp, aa=args.aa,
+                               max_depth=args.max_depth, variant=args.variant, engine=args.engine)
+    exr, png = save_render(output, image)
+    print(f"wrote {exr} and {png}")
+    print(stats.line())
+    return 0
+
+
+def command_effects(args) -> int:
+    import whitted
+
+    whitted.register(args.variant)
+    from .loading import load_scene
+
+    scene = load_scene(args.scene)
+    integrator = scene.integrator()
+    if not hasattr(integrator, "prepare"):
+        raise WhittedError(f"{args.scene}: the scene's integrator is not 'whitted'")
+    effects = integrator.prepare(scene)
+    if args.json:
+        from dataclasses import asdict
+
+        print(json.dumps(asdict(effects), indent=2))
+    else:
+        print(f"{args.scene}: {', '.join(effects.present()) or 'local shading only'} "
+              f"({effects.lights} light{'s' if effects.lights != 1 else ''})")
+    return 0
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"whitted: warning: {message}", file=sys.stderr)
+
+
+COMMANDS = {"render": command_render, "effects": command_effects}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", RuntimeWarning)
+        warnings.showwarning = _show_warning
+        try:
+            return COMMANDS[args.command](args)
+        except WhittedError as exc:
+            print(f"whitted: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("whitted: interrupted", file=sys.stderr)
+            return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,154 @@
+"""Rendering a scene file with either engine, and the statistics line that ends every render.
+
+`render_file()` is the one render helper: the CLI, the stage scripts and the tests call it.
+
+- engine "mitsuba": choose a variant (`whitted.variant`), register the plugins, load the scene with
+  the overrides (`whitted.loading`), ``mi.render``; the first-compile time is read from Dr.Jit's
+  kernel history (codegen + backend time of the kernels it compiled, 0 on a cache hit).
+- engine "reference": `whitted.reference.render` (numpy, float64), no Mitsuba at all.
+
+The statistics line reads, as POV-Ray's does::
+
+    512x512, 4 spp, llvm_ad_rgb: load 0.03 s, compile 0.41 s, render 1.20 s;
+    rays: camera 1048576, shadow 812345, reflected 120034 (1.64 Mrays/s)
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import WhittedError
+
+RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
+RAY_LABELS = {"passthrough": "pass-through"}
+MAX_PIXELS = 1 << 26  # 67 M pixels: refused before anything is allocated
+
+
+@dataclass
+class RenderStats:
+    width: int
+    height: int
+    spp: int
+    engine: str                 # "llvm_ad_rgb", "scalar_rgb", "cuda_ad_rgb" or "reference"
+    load_s: float
+    compile_s: float
+    render_s: float             # wall time of the render call (compilation included)
+    rays: dict = field(default_factory=dict)
+
+    def line(self) -> str:
+        shown = [kind for kind in RAY_KINDS if self.rays.get(kind, 0) or kind in ("camera", "shadow")]
+        rays = ", ".join(f"{RAY_LABELS.get(kind, kind)} {self.rays.get(kind, 0)}" for kind in shown)
+        total = sum(self.rays.values())
+        speed = total / self.render_s / 1e6 if self.render_s > 0 else 0.0
+        return (f"{self.width}x{self.height}, {self.spp} spp, {self.engine}: load {self.load_s:.2f} s, "
+                f"compile {self.compile_s:.2f} s, render {self.render_s:.2f} s; rays: {rays} "
+                f"({speed:.2f} Mrays/s)")
+
+
+def size_overrides(size: str | None) -> dict[str, int]:
+    """'WxH' -> {'width': W, 'height': H}, refusing zero, negative and absurd sizes."""
+    if size is None:
+        return {}
+    try:
+        width, height = (int(v) for v in size.lower().split("x"))
+    except ValueError:
+        raise WhittedError(f"--size '{size}': expected WIDTHxHEIGHT, like 512x512") from None
+    if width < 1 or height < 1:
+        raise WhittedError(f"--size '{size}': width and height must be at least 1")
+    if width * height > MAX_PIXELS:
+        raise WhittedError(f"--size '{size}': {width * height} pixels is more than the {MAX_PIXELS} "
+                           f"this renderer allows")
+    return {"width": width, "height": height}
+
+
+def _compile_seconds(history) -> float:
+    seconds = 0.0
+    for kernel in history:
+        if str(kernel.get("type")).endswith("JIT"):
+            seconds += (kernel.get("codegen_time", 0.0) + kernel.get("backend_time", 0.0)) / 1000.0
+    return seconds
+
+
+def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
+    """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine."""
+    import whitted
+
+    chosen = whitted.register(variant)
+    import drjit as dr
+    import mitsuba as mi
+
+    from .loading import load_scene
+
+    start = time.perf_counter()
+    scene = load_scene(scene_path, overrides)
+    load_s = time.perf_counter() - start
+
+    jit = dr.is_jit_v(mi.Float)
+    if jit:
+        dr.set_flag(dr.JitFlag.KernelHistory, True)
+        dr.kernel_history()  # drop what loading left there
+    start = time.perf_counter()
+    try:
+        image = np.array(mi.render(scene), dtype=np.float32)
+    except RuntimeError as exc:
+        raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
+    render_s = time.perf_counter() - start
+    compile_s = _compile_seconds(dr.kernel_history()) if jit else 0.0
+    if jit:
+        dr.set_flag(dr.JitFlag.KernelHistory, False)
+
+    integrator = scene.integrator()
+    rays = integrator.ray_counts() if hasattr(integrator, "ray_counts") else {}
+    sensor = scene.sensors()[0]
+    size = sensor.film().crop_size()
+    stats = RenderStats(width=int(size[0]), height=int(size[1]),
+                        spp=int(sensor.sampler().sample_count()), engine=chosen,
+                        load_s=load_s, compile_s=compile_s, render_s=render_s, rays=rays)
+    return image[..., :3], stats
+
+
+def render_reference(scene_path, overrides: dict):
+    """(image (H, W, 3) float64, RenderStats) from the numpy reference tracer."""
+    from . import reference
+
+    start = time.perf_counter()
+    scene = reference.load_scene(scene_path, {k: str(v) for k, v in overrides.items()})
+    load_s = time.perf_counter() - start
+    result = reference.render(scene_path, {k: str(v) for k, v in overrides.items()})
+    image = result.image
+    stats = RenderStats(width=image.shape[1], height=image.shape[0], spp=scene.spp,
+                        engine="reference", load_s=load_s, compile_s=0.0,
+                        render_s=result.seconds, rays=dict(result.rays))
+    return image, stats
+
+
+def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
+                aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
+                engine: str = "mitsuba", extra: dict | None = None):
+    """Render ``scene_path`` with the given overrides; returns (image, RenderStats)."""
+    overrides: dict[str, object] = dict(extra or {})
+    overrides.update(size_overrides(size))
+    if spp is not None and aa is not None:
+        raise WhittedError("give --spp or --aa, not both")
+    if aa is not None:
+        if aa < 1:
+            raise WhittedError(f"--aa {aa}: must be at least 1 (n x n rays per pixel)")
+        spp = aa * aa
+    if spp is not None:
+        if spp < 1:
+            raise WhittedError(f"--spp {spp}: must be at least 1")
+        overrides["spp"] = spp
+    if max_depth is not None:
+        if max_depth < 1:
+            raise WhittedError(f"--max-depth {max_depth}: must be at least 1")
+        overrides["max_depth"] = max_depth
+    if engine == "mitsuba":
+        return render_mitsuba(scene_path, overrides, variant)
+    if engine == "reference":
+        if variant is not None:
+            raise WhittedError("--variant applies to the mitsuba engine only")
+        return render_reference(scene_path, overrides)
+    raise WhittedError(f"unknown engine '{engine}' (mitsuba or reference)")

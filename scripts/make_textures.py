@@ -1,0 +1,53 @@
+"""Make the scenes' texture images (nothing is downloaded): scenes/textures/*.png.
+
+- floor.png: warm stone tiles with grout lines, 4 x 4 tiles (the planar floor texture).
+- globe.png: a made-up "planet" in latitude/longitude bands with a grid every 1/8 and a white
+  north cap, so the orientation of the asin sphere mapping can be read off the render.
+
+Run it again after changing it: `python scripts/make_textures.py`.
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from whitted.images import encode_png
+
+TEXTURES = Path(__file__).resolve().parent.parent / "scenes" / "textures"
+
+
+def floor(size: int = 128, tiles: int = 4) -> np.ndarray:
+    y, x = np.mgrid[0:size, 0:size] / size * tiles
+    tile = (np.floor(x) + 2 * np.floor(y)) % 3
+    palette = np.array([[0.78, 0.60, 0.42], [0.66, 0.48, 0.33], [0.85, 0.72, 0.55]])
+    rgb = palette[tile.astype(int)]
+    grout = (np.minimum(x % 1, 1 - x % 1) < 0.04) | (np.minimum(y % 1, 1 - y % 1) < 0.04)
+    rgb[grout] = [0.25, 0.22, 0.2]
+    return rgb
+
+
+def globe(size: int = 256) -> np.ndarray:
+    v, u = (np.mgrid[0:size, 0:size] + 0.5) / size
+    rgb = np.empty((size, size, 3))
+    ocean = np.array([0.1, 0.3, 0.75])
+    land = np.array([0.2, 0.6, 0.2])
+    continents = (np.sin(9 * u + 2 * np.sin(5 * v)) * np.cos(7 * v + 1.5 * np.sin(4 * u))) > 0.25
+    rgb[:] = ocean
+    rgb[continents] = land
+    rgb[v < 0.12] = [0.95, 0.95, 0.95]   # white north cap at the top of the image
+    rgb[v > 0.9] = [0.55, 0.35, 0.2]     # brown south band
+    grid = (np.minimum((u * 8) % 1, 1 - (u * 8) % 1) < 0.03) | (np.minimum((v * 8) % 1, 1 - (v * 8) % 1) < 0.03)
+    rgb[grid] = [0.9, 0.8, 0.1]
+    return rgb
+
+
+def main() -> None:
+    TEXTURES.mkdir(parents=True, exist_ok=True)
+    for name, rgb in (("floor.png", floor()), ("globe.png", globe())):
+        # The colours above are sRGB-encoded values: write them as 8-bit as they are.
+        (TEXTURES / name).write_bytes(encode_png(np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8)))
+        print(f"wrote {TEXTURES / name}")
+
+
+if __name__ == "__main__":
+    main()
