@@ -2,10 +2,12 @@
 
     whitted render SCENE [-o OUT.exr] [--size WxH] [--spp N | --aa N] [--max-depth D]
                          [--variant V] [--engine mitsuba|reference]
+    whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
     whitted effects SCENE [--json] [--variant V]
 
 ``render`` writes OUT.exr (linear float32) and OUT.png (sRGB 8-bit) beside it (default
 out/<scene name>.exr), each under a temporary name then renamed, and prints one statistics line.
+``stages`` renders every feature stage and writes a titled contact sheet, out/stages.png.
 ``effects`` prints what the whitted integrator will simulate for the scene.
 
 A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2;
@@ -39,6 +41,12 @@ def _parser() -> argparse.ArgumentParser:
     render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
                         help="mitsuba (the plugins) or reference (the numpy tracer)")
 
+    stages = commands.add_parser("stages", help="render every feature stage and a contact sheet")
+    stages.add_argument("--scenes", default="scenes/stages", help="folder of NN_name.xml stage scenes")
+    stages.add_argument("--out", default="out", help="output folder (default out/)")
+    stages.add_argument("--size", help="WIDTHxHEIGHT for every stage (default: each scene's)")
+    stages.add_argument("--variant")
+
     effects = commands.add_parser("effects", help="print the effects the integrator will simulate")
     effects.add_argument("scene")
     effects.add_argument("--json", action="store_true", help="print the Effects record as JSON")
@@ -63,6 +71,14 @@ def command_render(args) -> int:
     exr, png = save_render(output, image)
     print(f"wrote {exr} and {png}")
     print(stats.line())
+    return 0
+
+
+def command_stages(args) -> int:
+    from .stages import render_all
+
+    sheet = render_all(Path(args.scenes), Path(args.out), size=args.size, variant=args.variant)
+    print(f"wrote {sheet}")
     return 0
 
 
@@ -91,7 +107,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"whitted: warning: {message}", file=sys.stderr)
 
 
-COMMANDS = {"render": command_render, "effects": command_effects}
+COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects}
 
 
 def main(argv: list[str] | None = None) -> int:

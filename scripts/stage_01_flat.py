@@ -1,0 +1,10 @@
+"""Stage 1: object colours only: no light, ambient 1 (the scene before lighting).
+
+Renders scenes/stages/01_flat.xml to out/01_flat.exr and .png and prints its statistics line.
+Options: --size WxH, --variant V, --out DIR.
+"""
+import sys
+
+from whitted.stages import run_stage
+
+sys.exit(run_stage(__file__))

@@ -1,0 +1,10 @@
+"""Stage 4: hard shadows: a shadow ray toward the light from every hit.
+
+Renders scenes/stages/04_shadows.xml to out/04_shadows.exr and .png and prints its statistics line.
+Options: --size WxH, --variant V, --out DIR.
+"""
+import sys
+
+from whitted.stages import run_stage
+
+sys.exit(run_stage(__file__))

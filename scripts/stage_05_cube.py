@@ -1,0 +1,10 @@
+"""Stage 5: an orange cube made of six rectangles.
+
+Renders scenes/stages/05_cube.xml to out/05_cube.exr and .png and prints its statistics line.
+Options: --size WxH, --variant V, --out DIR.
+"""
+import sys
+
+from whitted.stages import run_stage
+
+sys.exit(run_stage(__file__))

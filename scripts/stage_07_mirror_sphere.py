@@ -1,0 +1,10 @@
+"""Stage 7: the big sphere becomes a reflective grey mirror.
+
+Renders scenes/stages/07_mirror_sphere.xml to out/07_mirror_sphere.exr and .png and prints its statistics line.
+Options: --size WxH, --variant V, --out DIR.
+"""
+import sys
+
+from whitted.stages import run_stage
+
+sys.exit(run_stage(__file__))
