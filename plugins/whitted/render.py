@@ -117,12 +117,12 @@ def render_reference(scene_path, overrides: dict):
     start = time.perf_counter()
     scene = reference.load_scene(scene_path, {k: str(v) for k, v in overrides.items()})
     load_s = time.perf_counter() - start
-    result = reference.render(scene_path, {k: str(v) for k, v in overrides.items()})
-    image = result.image
-    stats = RenderStats(width=image.shape[1], height=image.shape[0], spp=scene.spp,
+    result = reference.render_scene(scene)
+    camera = scene.camera
+    stats = RenderStats(width=camera.width, height=camera.height, spp=camera.spp_side ** 2,
                         engine="reference", load_s=load_s, compile_s=0.0,
                         render_s=result.seconds, rays=dict(result.rays))
-    return image, stats
+    return result.image, stats
 
 
 def render_file(scene_path, *, size: str | None = None, spp: int | None = None,

@@ -1,0 +1,702 @@
+"""Read a Mitsuba 3 XML scene into plain dataclasses for the reference tracer.
+
+Its own small reader (xml.etree), independent of Mitsuba's: it accepts only what the Whitted model
+of `whitted.reference` defines and raises `WhittedError` for anything else, with one line naming the
+file, the element and what is wrong, so the reference never quietly renders a different scene.
+
+Transforms are 4x4 float64 matrices composed in Mitsuba's order: each element of a <transform> is
+applied after the ones before it, M = T_new @ M.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import WhittedError
+from ..images import read_png, read_texture
+
+IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
+    "vacuum": 1.0, "helium": 1.000036, "hydrogen": 1.000132, "air": 1.000277,
+    "carbon dioxide": 1.00045, "water": 1.333, "acetone": 1.36, "ethanol": 1.361,
+    "carbon tetrachloride": 1.461, "glycerol": 1.4729, "benzene": 1.501, "silicone oil": 1.52045,
+    "bromine": 1.661, "water ice": 1.31, "fused quartz": 1.458, "pyrex": 1.470,
+    "acrylic glass": 1.49, "polypropylene": 1.49, "bk7": 1.5046, "sodium chloride": 1.544,
+    "amber": 1.55, "pet": 1.575, "diamond": 2.419,
+}
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+# ---- The scene, as the tracer sees it ----------------------------------------------------------
+
+@dataclass
+class Constant:
+    value: np.ndarray  # (3,)
+
+    def eval(self, hit):
+        return np.broadcast_to(self.value, (len(hit.p), 3))
+
+
+@dataclass
+class Bitmap:
+    """An image looked up as Mitsuba's `bitmap` does: uv (0, 0) is the top-left corner of the file."""
+    image: np.ndarray  # (H, W, 3) linear, row 0 = top row of the file
+    filter_type: str = "bilinear"
+    wrap_mode: str = "repeat"
+
+    def _wrap(self, i, size):
+        if self.wrap_mode == "clamp":
+            return np.clip(i, 0, size - 1)
+        if self.wrap_mode == "mirror":  # ... 2 1 0 | 0 1 2 ... size-1 | size-1 ...
+            m = np.mod(i, 2 * size)
+            return np.where(m < size, m, 2 * size - 1 - m)
+        return np.mod(i, size)
+
+    def lookup(self, u, v):
+        h, w, _ = self.image.shape
+        if self.filter_type == "nearest":
+            x = self._wrap(np.floor(u * w).astype(np.int64), w)
+            y = self._wrap(np.floor(v * h).astype(np.int64), h)
+            return self.image[y, x]
+        x, y = u * w - 0.5, v * h - 0.5  # texel centres sit at half-integers
+        x0, y0 = np.floor(x), np.floor(y)
+        fx, fy = (x - x0)[:, None], (y - y0)[:, None]
+        x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
+        xa, xb = self._wrap(x0, w), self._wrap(x0 + 1, w)
+        ya, yb = self._wrap(y0, h), self._wrap(y0 + 1, h)
+        img = self.image
+        return ((1 - fy) * ((1 - fx) * img[ya, xa] + fx * img[ya, xb])
+                + fy * ((1 - fx) * img[yb, xa] + fx * img[yb, xb]))
+
+    def eval(self, hit):  # at the shape's own uv (rectangle or sphere only)
+        return self.lookup(hit.uv[:, 0], hit.uv[:, 1])
+
+
+@dataclass
+class Planar:
+    """World-space projection: s, t from two coordinates; the image at uv = (s, 1 - t)."""
+    a: int
+    b: int
+    lo: tuple[float, float]
+    hi: tuple[float, float]
+    image: Bitmap
+
+    def eval(self, hit):
+        s = (hit.p[:, self.a] - self.lo[0]) / (self.hi[0] - self.lo[0])
+        t = (hit.p[:, self.b] - self.lo[1]) / (self.hi[1] - self.lo[1])
+        return self.image.lookup(s, 1.0 - t)
+
+
+@dataclass
+class Checker3d:
+    """Cells of size `scale` in two world axes; the parity of the summed cell indices picks the colour."""
+    color0: np.ndarray
+    color1: np.ndarray
+    a: int
+    b: int
+    scale: float
+    rounding: str  # "trunc" (toward zero, like C's int()) or "floor"
+
+    def eval(self, hit):
+        cell = np.trunc if self.rounding == "trunc" else np.floor
+        i = cell(hit.p[:, self.a] / self.scale) + cell(hit.p[:, self.b] / self.scale)
+        odd = (np.mod(i, 2.0) == 1.0)[:, None]
+        return np.where(odd, self.color1, self.color0)
+
+
+@dataclass
+class Spheremap:
+    """The image indexed by the outward shading normal: s, t = asin(n.x)/pi + 1/2, asin(n.y)/pi + 1/2."""
+    image: Bitmap
+
+    def eval(self, hit):
+        s = np.arcsin(np.clip(hit.ns[:, 0], -1.0, 1.0)) / np.pi + 0.5
+        t = np.arcsin(np.clip(hit.ns[:, 1], -1.0, 1.0)) / np.pi + 0.5
+        return self.image.lookup(s, 1.0 - t)
+
+
+@dataclass(eq=False)
+class Phong:  # also `diffuse`: kd = reflectance, ks = 0, reflectivity = 0
+    kd: object  # texture
+    ks: np.ndarray
+    exponent: float
+    reflectivity: np.ndarray
+
+
+@dataclass(eq=False)
+class Conductor:  # a perfect mirror
+    specular_reflectance: np.ndarray
+
+
+@dataclass(eq=False)
+class Dielectric:
+    eta: float  # int_ior / ext_ior
+    specular_reflectance: np.ndarray
+    specular_transmittance: np.ndarray
+    thin: bool
+
+
+@dataclass(eq=False)
+class Passthrough:
+    transmittance: object  # texture
+    nested: Phong
+
+
+@dataclass
+class Shape:
+    kind: str  # "sphere" | "rectangle" | "cube"
+    to_world: np.ndarray  # 4x4; a sphere's includes its center and radius (unit sphere -> world)
+    flip_normals: bool
+    bsdf: object
+    name: str  # for messages
+
+    def __post_init__(self):
+        self.inverse = np.linalg.inv(self.to_world)
+        self.normal_matrix = self.inverse[:3, :3].T  # normals transform by the inverse transpose
+        self.center = self.to_world[:3, 3]
+        self.radius = float(np.linalg.norm(self.to_world[:3, 0]))
+
+
+@dataclass
+class PointLight:
+    position: np.ndarray
+    intensity: np.ndarray
+
+
+@dataclass
+class Integrator:
+    max_depth: int = 6
+    ambient: np.ndarray = field(default_factory=lambda: np.full(3, 0.2))
+    falloff: str = "none"
+    shadows: bool = True
+    shadow_mode: str = "tinted"
+    background: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    min_weight: float = 0.0
+
+
+@dataclass
+class Camera:
+    to_world: np.ndarray  # 4x4 rigid; camera looks down +z, image left = +x, image top = +y
+    fov_x: float  # horizontal field of view, degrees (fov_axis already applied)
+    near_clip: float
+    far_clip: float
+    width: int
+    height: int
+    spp_side: int  # n: n x n samples per pixel at the sub-cell centres
+
+
+@dataclass
+class Scene:
+    path: Path
+    integrator: Integrator
+    camera: Camera
+    shapes: list[Shape]
+    lights: list[PointLight]
+
+
+# ---- Transforms --------------------------------------------------------------------------------
+
+def translate(v):
+    m = np.eye(4)
+    m[:3, 3] = v
+    return m
+
+
+def scale(v):
+    return np.diag([*np.broadcast_to(np.asarray(v, float), 3), 1.0])
+
+
+def rotate(axis, degrees):
+    """Right-handed rotation about a unit axis (Rodrigues)."""
+    x, y, z = axis
+    s, c = math.sin(math.radians(degrees)), math.cos(math.radians(degrees))
+    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    m = np.eye(4)
+    m[:3, :3] = c * np.eye(3) + s * k + (1 - c) * np.outer(axis, axis)
+    return m
+
+
+def look_at(origin, target, up):
+    """Mitsuba's look_at: columns (left, up', dir, origin), so camera +x points to the image's left."""
+    direction = (target - origin) / np.linalg.norm(target - origin)
+    left = np.cross(up, direction)
+    left /= np.linalg.norm(left)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = left, np.cross(direction, left), direction, origin
+    return m
+
+
+# ---- The reader --------------------------------------------------------------------------------
+
+VALUE_TAGS = {"float", "integer", "boolean", "string", "rgb", "point", "vector", "transform"}
+OBJECT_TAGS = {"bsdf", "texture", "film", "sampler", "rfilter", "emitter"}
+
+
+def describe(elem) -> str:
+    attrs = "".join(f' {k}="{elem.get(k)}"' for k in ("type", "id", "name") if elem.get(k) is not None)
+    return f"<{elem.tag}{attrs}>"
+
+
+def numbers(text: str) -> list[float]:
+    return [float(x) for x in re.split(r"[,\s]+", text.strip()) if x]
+
+
+class Params:
+    """The children of one plugin element, taken by name; `done()` rejects whatever was not taken."""
+
+    def __init__(self, reader: "Reader", elem):
+        self.r, self.elem, self.values, self.objects, self.taken = reader, elem, {}, [], set()
+        for child in elem:
+            if child.tag in VALUE_TAGS:
+                name = child.get("name")
+                if not name or name in self.values:
+                    reader.fail(child, "needs a unique 'name' attribute" if not name
+                                else f"parameter '{name}' is given twice")
+                self.values[name] = child
+            elif child.tag in OBJECT_TAGS:
+                self.objects.append((child.get("name", ""), child))
+            elif child.tag == "ref":
+                self.objects.append((child.get("name", ""), reader.target(child)))
+            else:
+                reader.fail(child, f"unsupported element inside {describe(elem)}")
+
+    def _take(self, name, tags):
+        child = self.values.get(name)
+        if child is not None:
+            if child.tag not in tags:
+                self.r.fail(child, f"parameter '{name}' must be given as <{'> or <'.join(tags)}>")
+            self.taken.add(name)
+        return child
+
+    def _value(self, child):
+        if child.get("value") is None:
+            self.r.fail(child, "needs a 'value' attribute")
+        return child.get("value")
+
+    def float(self, name, default, positive=False):
+        child = self._take(name, ("float", "integer"))
+        if child is None:
+            return default
+        try:
+            value = float(self._value(child))
+        except ValueError:
+            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not a number")
+        if not math.isfinite(value) or (positive and value <= 0):
+            self.r.fail(child, f"parameter '{name}' must be {'> 0' if positive else 'finite'}")
+        return value
+
+    def integer(self, name, default, minimum=None):
+        child = self._take(name, ("integer",))
+        if child is None:
+            return default
+        try:
+            value = int(self._value(child))
+        except ValueError:
+            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not an integer")
+        if minimum is not None and value < minimum:
+            self.r.fail(child, f"parameter '{name}' must be >= {minimum}")
+        return value
+
+    def boolean(self, name, default):
+        child = self._take(name, ("boolean",))
+        if child is None:
+            return default
+        text = self._value(child).strip().lower()
+        if text not in ("true", "false"):
+            self.r.fail(child, f"parameter '{name}' must be true or false")
+        return text == "true"
+
+    def string(self, name, default, choices=None):
+        child = self._take(name, ("string",))
+        if child is None:
+            return default
+        text = self._value(child)
+        if choices is not None and text not in choices:
+            self.r.fail(child, f"parameter '{name}': '{text}' is not one of {', '.join(choices)}")
+        return text
+
+    def rgb(self, name, default, unit=False):
+        child = self._take(name, ("rgb", "float"))
+        if child is None:
+            return np.broadcast_to(np.asarray(default, float), 3).copy()
+        try:
+            value = numbers(self._value(child))
+        except ValueError:
+            value = []
+        if len(value) not in (1, 3) or not all(map(math.isfinite, value)):
+            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not one or three numbers")
+        value = np.broadcast_to(np.asarray(value, float), 3).copy()
+        if unit and not ((value >= 0) & (value <= 1)).all():
+            self.r.fail(child, f"parameter '{name}' must lie in [0, 1]")
+        return value
+
+    def point(self, name, default):
+        child = self._take(name, ("point", "vector"))
+        return np.asarray(default, float) if child is None else self.r.vector(child, 0.0)
+
+    def transform(self, name):
+        child = self._take(name, ("transform",))
+        return np.eye(4) if child is None else self.r.transform(child)
+
+    def texture(self, name, default, unit=False):
+        """An rgb/float value or a nested (or referenced) texture named `name`."""
+        for i, (obj_name, obj) in enumerate(self.objects):
+            if obj_name == name:
+                if obj.tag != "texture":
+                    self.r.fail(obj, f"parameter '{name}' must be a texture, rgb or float")
+                self.taken.add(i)
+                return self.r.texture(obj)
+        return Constant(self.rgb(name, default, unit=unit))
+
+    def nested(self, tag):
+        """All nested objects with this tag (any name), marked as taken."""
+        found = [(i, obj) for i, (_, obj) in enumerate(self.objects) if obj.tag == tag]
+        self.taken.update(i for i, _ in found)
+        return [obj for _, obj in found]
+
+    def done(self):
+        for name, child in self.values.items():
+            if name not in self.taken:
+                self.r.fail(child, f"unsupported parameter of {describe(self.elem)} for the reference")
+        for i, (_, obj) in enumerate(self.objects):
+            if i not in self.taken:
+                self.r.fail(obj, f"unsupported inside {describe(self.elem)}")
+
+
+class Reader:
+    def __init__(self, path, overrides):
+        self.path = Path(path)
+        self.overrides = dict(overrides or {})
+        self.cache = {}  # element -> parsed bsdf/texture, so shared (referenced) objects stay shared
+
+    def fail(self, elem, message):
+        raise WhittedError(f"{self.path}: {describe(elem)}: {message}")
+
+    # -- attribute values --
+    def vector(self, elem, missing, keys="xyz"):
+        """value="a, b, c" or x/y/z attributes (missing ones = `missing`)."""
+        try:
+            if elem.get("value") is not None:
+                v = numbers(elem.get("value"))
+                if len(v) != 3:
+                    raise ValueError
+                return np.array(v)
+            return np.array([float(elem.get(k, missing)) for k in keys])
+        except ValueError:
+            self.fail(elem, "expected three numbers (value=\"a, b, c\" or x, y, z attributes)")
+
+    def transform(self, elem):
+        m = np.eye(4)
+        for op in elem:
+            if op.tag == "translate":
+                step = translate(self.vector(op, 0.0))
+            elif op.tag == "scale":
+                if op.get("value") is not None and len(numbers(op.get("value"))) == 1:
+                    step = scale(numbers(op.get("value"))[0])
+                else:
+                    step = scale(self.vector(op, 1.0))
+            elif op.tag == "rotate":
+                axis = self.vector(op, 0.0)
+                if abs(np.linalg.norm(axis) - 1.0) > 1e-6:  # Mitsuba does not normalise it
+                    self.fail(op, "the rotation axis must have length 1")
+                step = rotate(axis, float(op.get("angle", 0.0)))
+            elif op.tag == "matrix":
+                values = numbers(op.get("value", ""))
+                if len(values) != 16:
+                    self.fail(op, "needs 16 values (row-major 4x4)")
+                step = np.array(values).reshape(4, 4)
+            elif op.tag == "lookat":
+                try:
+                    o, t, u = (np.array(numbers(op.get(k)))
+                               for k in ("origin", "target", "up"))
+                except (TypeError, ValueError):
+                    self.fail(op, "needs origin, target and up, three numbers each")
+                if np.linalg.norm(np.cross(u, t - o)) == 0:
+                    self.fail(op, "target equals origin, or up is parallel to the view direction")
+                step = look_at(o, t, u)
+            else:
+                self.fail(op, "unsupported transform element")
+            m = step @ m
+        return m
+
+    # -- objects --
+    def target(self, ref):
+        obj = self.ids.get(ref.get("id"))
+        if obj is None:
+            self.fail(ref, f"no top-level <bsdf> or <texture> with id '{ref.get('id')}'")
+        return obj
+
+    def texture(self, elem):
+        if elem in self.cache:
+            return self.cache[elem]
+        p, kind = Params(self, elem), elem.get("type")
+        if kind == "bitmap":
+            tex = self.bitmap(p)
+        elif kind in ("planar", "spheremap"):
+            images = p.nested("texture")
+            filename = p.string("filename", None)
+            if len(images) + (filename is not None) != 1 or any(i.get("type") != "bitmap" for i in images):
+                self.fail(elem, "needs exactly one image: a nested bitmap named 'image' or a 'filename'")
+            image = self.texture(images[0]) if images else self.load_image(elem, filename, False)
+            if kind == "spheremap":
+                tex = Spheremap(image)
+            else:
+                a, b = self.axes(p, "xz")
+                lo, hi = p.point("min", None), p.point("max", None)
+                if lo is None or hi is None or lo[0] == hi[0] or lo[1] == hi[1]:
+                    self.fail(elem, "needs points 'min' and 'max' with min.x != max.x, min.y != max.y")
+                tex = Planar(a, b, (lo[0], lo[1]), (hi[0], hi[1]), image)
+        elif kind == "checker3d":
+            tex = Checker3d(p.rgb("color0", 0.0), p.rgb("color1", (0.8, 0.0, 0.8)), *self.axes(p, "yz"),
+                            p.float("scale", 1.0, positive=True),
+                            p.string("rounding", "trunc", ("trunc", "floor")))
+        else:
+            self.fail(elem, "unsupported texture type (bitmap, planar, checker3d, spheremap)")
+        p.done()
+        self.cache[elem] = tex
+        return tex
+
+    def axes(self, p, default):
+        axes = p.string("axes", default)
+        if len(axes) != 2 or axes[0] == axes[1] or not set(axes) <= set(AXES):
+            self.fail(p.elem, f"parameter 'axes': '{axes}' must be two different letters of x, y, z")
+        return AXES[axes[0]], AXES[axes[1]]
+
+    def bitmap(self, p):
+        filename = p.string("filename", None)
+        if filename is None:
+            self.fail(p.elem, "needs a 'filename'")
+        filter_type = p.string("filter_type", "bilinear", ("bilinear", "nearest"))
+        wrap_mode = p.string("wrap_mode", "repeat", ("repeat", "clamp", "mirror"))
+        image = self.load_image(p.elem, filename, p.boolean("raw", False))
+        return Bitmap(image.image, filter_type, wrap_mode)
+
+    def load_image(self, elem, filename, raw):
+        path = Path(filename)
+        path = path if path.is_absolute() else self.path.parent / path
+        if not path.is_file():
+            self.fail(elem, f"texture file '{path}' not found")
+        if raw and path.suffix.lower() == ".png":  # raw: the 8-bit values as they are, no sRGB decode
+            px = read_png(path)
+            image = (px[..., :3] if px.shape[2] >= 3 else np.repeat(px[..., :1], 3, axis=2)) / 255.0
+        else:
+            image = read_texture(path)
+        return Bitmap(np.asarray(image, np.float64))
+
+    def bsdf(self, elem):
+        if elem in self.cache:
+            return self.cache[elem]
+        p, kind = Params(self, elem), elem.get("type")
+        if kind == "phong":
+            bsdf = Phong(p.texture("diffuse_reflectance", 0.5), p.rgb("specular_reflectance", 1.0),
+                         p.float("exponent", 50.0, positive=True),
+                         p.rgb("reflectivity", 0.0, unit=True))
+        elif kind == "diffuse":
+            bsdf = Phong(p.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3))
+        elif kind == "conductor":
+            if p.string("material", "none") != "none" or "eta" in p.values or "k" in p.values:
+                self.fail(elem, "only material='none' (a perfect mirror) is supported by the reference")
+            bsdf = Conductor(p.rgb("specular_reflectance", 1.0))
+        elif kind in ("dielectric", "thindielectric"):
+            eta = self.ior(p, "int_ior", 1.5046) / self.ior(p, "ext_ior", 1.000277)
+            bsdf = Dielectric(eta, p.rgb("specular_reflectance", 1.0),
+                              p.rgb("specular_transmittance", 1.0), kind == "thindielectric")
+        elif kind == "passthrough":
+            inner = p.nested("bsdf")
+            if len(inner) > 1 or any(i.get("type") not in ("phong", "diffuse") for i in inner):
+                self.fail(elem, "takes at most one nested bsdf, of type phong or diffuse")
+            nested = self.bsdf(inner[0]) if inner else Phong(Constant(np.ones(3)), np.ones(3), 50.0,
+                                                               np.zeros(3))
+            bsdf = Passthrough(p.texture("transmittance", 0.5, unit=True), nested)
+        elif kind == "twosided":  # both sides behave alike in this model anyway
+            inner = p.nested("bsdf")
+            if len(inner) != 1:
+                self.fail(elem, "needs exactly one nested bsdf")
+            bsdf = self.bsdf(inner[0])
+        else:
+            self.fail(elem, "unsupported bsdf type (phong, passthrough, diffuse, conductor, "
+                            "dielectric, thindielectric, twosided)")
+        p.done()
+        self.cache[elem] = bsdf
+        return bsdf
+
+    def ior(self, p, name, default):
+        child = p.values.get(name)
+        if child is not None and child.tag == "string":
+            value = IOR_BY_NAME.get(p.string(name, "").lower())
+            if value is None:
+                self.fail(child, f"parameter '{name}': unknown material (known: {', '.join(IOR_BY_NAME)})")
+            return value
+        return p.float(name, default, positive=True)
+
+    def shape(self, elem):
+        p, kind = Params(self, elem), elem.get("type")
+        to_world = p.transform("to_world")
+        if kind == "sphere":
+            to_world = to_world @ translate(p.point("center", np.zeros(3))) @ scale(
+                p.float("radius", 1.0, positive=True))
+            m = to_world[:3, :3]
+            r2 = float(m[:, 0] @ m[:, 0])
+            if not np.allclose(m.T @ m, r2 * np.eye(3), rtol=0, atol=1e-9 * r2):
+                self.fail(elem, "to_world must not scale non-uniformly or shear a sphere")
+        elif kind not in ("rectangle", "cube"):
+            self.fail(elem, "unsupported shape type (sphere, rectangle, cube)")
+        if abs(np.linalg.det(to_world[:3, :3])) < 1e-300:
+            self.fail(elem, "to_world is singular")
+        flip = p.boolean("flip_normals", False)
+        bsdfs = p.nested("bsdf")
+        if len(bsdfs) > 1:
+            self.fail(elem, "has more than one bsdf")
+        if p.nested("emitter"):
+            self.fail(elem, "area emitters are not supported (use <emitter type=\"point\">)")
+        bsdf = self.bsdf(bsdfs[0]) if bsdfs else Phong(Constant(np.full(3, 0.5)), np.zeros(3), 1.0,
+                                                         np.zeros(3))
+        p.done()
+        if kind == "cube" and uses_shape_uv(bsdf):
+            self.fail(elem, "a bitmap used directly needs the shape's uv: the reference has it for "
+                            "rectangle and sphere only (use planar)")
+        return Shape(kind, to_world, flip, bsdf, describe(elem))
+
+    def emitter(self, elem):
+        p = Params(self, elem)
+        if elem.get("type") != "point":
+            self.fail(elem, "unsupported emitter type (only point)")
+        if "position" in p.values and "to_world" in p.values:
+            self.fail(elem, "give either 'position' or 'to_world', not both")
+        position = p.transform("to_world")[:3, 3] if "to_world" in p.values else p.point("position", np.zeros(3))
+        light = PointLight(position, p.rgb("intensity", 1.0))
+        p.done()
+        return light
+
+    def integrator(self, elem):
+        p = Params(self, elem)
+        if elem.get("type") != "whitted":
+            self.fail(elem, "the reference only renders integrator type 'whitted'")
+        it = Integrator(
+            max_depth=p.integer("max_depth", 6, minimum=1), ambient=p.rgb("ambient", 0.2),
+            falloff=p.string("falloff", "none", ("none", "inverse_square")),
+            shadows=p.boolean("shadows", True),
+            shadow_mode=p.string("shadow_mode", "tinted", ("tinted", "opaque")),
+            background=p.rgb("background", 0.0), min_weight=p.float("min_weight", 0.0))
+        if it.min_weight < 0:
+            self.fail(elem, "parameter 'min_weight' must be >= 0")
+        p.done()
+        return it
+
+    def sensor(self, elem):
+        p = Params(self, elem)
+        if elem.get("type") != "perspective":
+            self.fail(elem, "unsupported sensor type (only perspective)")
+        fov = p.float("fov", 39.3077, positive=True)
+        fov_axis = p.string("fov_axis", "x", ("x", "y", "diagonal", "smaller", "larger"))
+        near, far = p.float("near_clip", 0.01, positive=True), p.float("far_clip", 1e4, positive=True)
+        to_world = p.transform("to_world")
+        if not np.allclose(to_world[:3, :3].T @ to_world[:3, :3], np.eye(3), atol=1e-4):
+            self.fail(elem, "to_world must be rigid (no scale or shear), as Mitsuba requires")
+        films, samplers = p.nested("film"), p.nested("sampler")
+        if len(films) != 1 or len(samplers) != 1:
+            self.fail(elem, "needs one <film type=\"hdrfilm\"> and one <sampler type=\"stratified\">")
+        width, height = self.film(films[0])
+        n = self.sampler(samplers[0])
+        p.done()
+        aspect = width / height
+        if fov_axis == "smaller":
+            fov_axis = "y" if aspect > 1 else "x"
+        elif fov_axis == "larger":
+            fov_axis = "x" if aspect > 1 else "y"
+        half = math.tan(math.radians(fov) / 2)
+        if fov_axis == "y":  # convert to the horizontal half-width of the image plane at z = 1
+            half *= aspect
+        elif fov_axis == "diagonal":
+            half /= math.sqrt(1 + 1 / aspect ** 2)
+        return Camera(to_world, math.degrees(2 * math.atan(half)), near, far, width, height, n)
+
+    def film(self, elem):
+        p = Params(self, elem)
+        if elem.get("type") != "hdrfilm":
+            self.fail(elem, "unsupported film type (only hdrfilm)")
+        size = p.integer("width", 768, minimum=1), p.integer("height", 576, minimum=1)
+        p.string("pixel_format", "rgb", ("rgb", "rgba"))
+        filters = p.nested("rfilter")
+        if len(filters) != 1 or filters[0].get("type") != "box" or len(filters[0]):
+            self.fail(elem, "needs <rfilter type=\"box\"/>: the reference cannot match other filters")
+        p.done()
+        return size
+
+    def sampler(self, elem):
+        p = Params(self, elem)
+        if elem.get("type") != "stratified" or p.boolean("jitter", True):
+            self.fail(elem, "the reference needs a deterministic sampler: "
+                            "<sampler type=\"stratified\"> with <boolean name=\"jitter\" value=\"false\"/>")
+        count = p.integer("sample_count", 4, minimum=1)
+        p.integer("seed", 0)  # only permutes the sample order, which equal weights ignore
+        p.done()
+        return math.isqrt(count - 1) + 1  # rounded up to the next perfect square, as Mitsuba does
+
+    # -- the file --
+    def read(self) -> Scene:
+        try:
+            root = ET.parse(self.path).getroot()
+        except FileNotFoundError:
+            raise WhittedError(f"{self.path}: scene file not found") from None
+        except (ET.ParseError, OSError) as exc:
+            raise WhittedError(f"{self.path}: not a readable XML file ({exc})") from None
+        if root.tag != "scene" or not (root.get("version") or "").startswith("3."):
+            self.fail(root, "the root must be <scene version=\"3.x.y\"> (Mitsuba 3 format)")
+        self.substitute(root)
+        children = [c for c in root if c.tag != "default"]
+        self.ids = {c.get("id"): c for c in children if c.tag in ("bsdf", "texture") and c.get("id")}
+        integrators = [self.integrator(c) for c in children if c.tag == "integrator"]
+        sensors = [self.sensor(c) for c in children if c.tag == "sensor"]
+        shapes = [self.shape(c) for c in children if c.tag == "shape"]
+        lights = [self.emitter(c) for c in children if c.tag == "emitter"]
+        for c in children:
+            if c.tag == "bsdf":
+                self.bsdf(c)
+            elif c.tag == "texture":
+                self.texture(c)
+            elif c.tag not in ("integrator", "sensor", "shape", "emitter"):
+                self.fail(c, "unsupported top-level element")
+        if len(integrators) != 1 or len(sensors) != 1:
+            self.fail(root, "needs exactly one <integrator type=\"whitted\"> and one <sensor>")
+        return Scene(self.path, integrators[0], sensors[0], shapes, lights)
+
+    def substitute(self, root):
+        """Collect <default name value> and replace $name in every attribute value."""
+        values = {}
+        for d in root.iter("default"):
+            if d not in list(root) or not d.get("name") or d.get("value") is None:
+                self.fail(d, "a <default> needs name and value and must be at the top level")
+            values[d.get("name")] = d.get("value")
+        for name, value in self.overrides.items():
+            if name not in values:
+                raise WhittedError(f"{self.path}: override '{name}': the scene has no "
+                                   f"<default name=\"{name}\">")
+            values[name] = str(value)
+
+        def replace(match, elem):
+            if match.group(1) not in values:
+                self.fail(elem, f"'${match.group(1)}' has no <default>")
+            return values[match.group(1)]
+
+        for elem in root.iter():
+            if elem.tag != "default":
+                for key, text in elem.attrib.items():
+                    elem.set(key, re.sub(r"\$([A-Za-z_]\w*)", lambda m: replace(m, elem), text))
+
+
+def uses_shape_uv(bsdf) -> bool:
+    """True when a bitmap is a direct parameter, i.e. looked up at the shape's own uv."""
+    if isinstance(bsdf, Passthrough):
+        return isinstance(bsdf.transmittance, Bitmap) or uses_shape_uv(bsdf.nested)
+    return isinstance(bsdf, Phong) and isinstance(bsdf.kd, Bitmap)
+
+
+def load_scene(path, overrides: dict[str, str] | None = None) -> Scene:
+    """Parse a Mitsuba 3 XML scene file into a `Scene`; raises WhittedError for anything unsupported."""
+    return Reader(path, overrides).read()
