@@ -206,6 +206,10 @@ def save_render(path: str | os.PathLike, rgb: np.ndarray) -> tuple[Path, Path]:
             temps.append(temp)
         encode_exr(temps[0], rgb)
         Path(temps[1]).write_bytes(encode_png(to_png_bytes(rgb)))
+        umask = os.umask(0)
+        os.umask(umask)
+        for temp in temps:  # mkstemp makes files private (0600); give them the usual mode
+            os.chmod(temp, 0o666 & ~umask)
         os.replace(temps[0], exr_path)
         os.replace(temps[1], png_path)
         temps = []

@@ -25,7 +25,7 @@ def fail(plugin: str, name: str, problem: str):
 def number(props, plugin: str, name: str, default: float, *, minimum: float | None = None,
            exclusive: bool = False, maximum: float | None = None) -> float:
     """A finite float parameter, optionally bounded below (exclusive or not) and above."""
-    if not props.has_property(name):
+    if name not in props:
         return float(default)
     value = props.get(name)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -42,7 +42,7 @@ def number(props, plugin: str, name: str, default: float, *, minimum: float | No
 
 def choice(props, plugin: str, name: str, default: str, allowed: tuple[str, ...]) -> str:
     """A string parameter that must be one of ``allowed``."""
-    if not props.has_property(name):
+    if name not in props:
         return default
     value = props.get(name)
     if not isinstance(value, str) or value not in allowed:
@@ -52,7 +52,7 @@ def choice(props, plugin: str, name: str, default: str, allowed: tuple[str, ...]
 
 def axes(props, plugin: str, name: str, default: str) -> tuple[int, int]:
     """Two distinct world axes written as letters, e.g. "xz" -> (0, 2)."""
-    value = props.get(name, default) if props.has_property(name) else default
+    value = props.get(name, default) if name in props else default
     if (not isinstance(value, str) or len(value) != 2 or any(c not in "xyz" for c in value)
             or value[0] == value[1]):
         fail(plugin, name, f"must be two different letters of x, y, z (like 'xz'); got '{value}'")
@@ -61,7 +61,7 @@ def axes(props, plugin: str, name: str, default: str) -> tuple[int, int]:
 
 def colour(props, plugin: str, name: str, default, *, unit: bool = False) -> mi.ScalarColor3f:
     """A constant RGB parameter (rgb or float); ``unit`` requires every channel in [0, 1]."""
-    if not props.has_property(name):
+    if name not in props:
         return mi.ScalarColor3f(default)
     value = props.get(name)
     if isinstance(value, bool) or isinstance(value, (str, mi.Object)):
@@ -78,9 +78,9 @@ def colour(props, plugin: str, name: str, default, *, unit: bool = False) -> mi.
 
 def texture(props, plugin: str, name: str, default, *, unit: bool = False) -> mi.Texture:
     """An "rgb or nested texture" parameter as a Texture; constants are checked like `colour`."""
-    if props.has_property(name) and isinstance(props.get(name), mi.Texture):
+    if name in props and isinstance(props.get(name), mi.Texture):
         return props.get(name)
-    if props.has_property(name) and isinstance(props.get(name), mi.Object):
+    if name in props and isinstance(props.get(name), mi.Object):
         fail(plugin, name, "must be an rgb value, a float or a texture")
     rgb = colour(props, plugin, name, default, unit=unit)
     return mi.load_dict({"type": "srgb", "color": rgb})
@@ -95,7 +95,7 @@ def constant_of(tex: mi.Texture):
 
 def image(props, plugin: str) -> mi.Texture:
     """The image of a mapping texture: a nested `bitmap` named 'image', or a 'filename' string."""
-    has_image, has_file = props.has_property("image"), props.has_property("filename")
+    has_image, has_file = "image" in props, "filename" in props
     if has_image == has_file:
         fail(plugin, "image", "is required: give a nested <texture type=\"bitmap\" name=\"image\"> "
                               "or a <string name=\"filename\">, not both")
@@ -107,7 +107,7 @@ def image(props, plugin: str) -> mi.Texture:
     filename = props.get("filename")
     if not isinstance(filename, str):
         fail(plugin, "filename", "must be a string")
-    resolved = str(mi.Thread.thread().file_resolver().resolve(filename))
+    resolved = str(mi.file_resolver().resolve(filename))
     if not os.path.isfile(resolved):
         fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
     return mi.load_dict({"type": "bitmap", "filename": resolved})

@@ -111,11 +111,11 @@ def define():
         def __init__(self, props):
             super().__init__(props)
             self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1))
-            if props.has_property("max_depth") and props.get("max_depth") != self.max_depth:
+            if "max_depth" in props and props.get("max_depth") != self.max_depth:
                 params.fail("whitted", "max_depth", "must be an integer")
             self.ambient = params.colour(props, "whitted", "ambient", 0.2)
             self.falloff = params.choice(props, "whitted", "falloff", "none", ("none", "inverse_square"))
-            self.shadows = bool(props.get("shadows", True)) if props.has_property("shadows") else True
+            self.shadows = bool(props.get("shadows", True)) if "shadows" in props else True
             self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
             self.background = params.colour(props, "whitted", "background", 0.0)
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)

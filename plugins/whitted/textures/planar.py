@@ -60,8 +60,8 @@ def define():
         def __init__(self, props):
             super().__init__(props)
             self.axis_a, self.axis_b = params.axes(props, "planar", "axes", "xz")
-            lo = props.get("min", mi.ScalarPoint3f(0, 0, 0)) if props.has_property("min") else [0, 0]
-            hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if props.has_property("max") else [1, 1]
+            lo = props.get("min", mi.ScalarPoint3f(0, 0, 0)) if "min" in props else [0, 0]
+            hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if "max" in props else [1, 1]
             self.a1, self.b1 = float(lo[0]), float(lo[1])
             self.a2, self.b2 = float(hi[0]), float(hi[1])
             if not (self.a2 != self.a1 and self.b2 != self.b1):

@@ -1,0 +1,77 @@
+"""Shared helpers: small scenes written from snippets, rendered with the Mitsuba engine."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = ROOT / "scenes"
+FAILURES = ROOT / "out" / "test-failures"
+
+
+def scene_xml(body: str, *, integrator: str = "", width: int = 9, height: int = 9, spp: int = 1,
+              fov: float = 40.0, origin: str = "0, 0, 0", target: str = "0, 0, -1",
+              up: str = "0, 1, 0") -> str:
+    """A complete scene: a perspective camera, box filter, stratified sampler, whitted integrator."""
+    return f"""<scene version="3.0.0">
+    <default name="width" value="{width}"/>
+    <default name="height" value="{height}"/>
+    <default name="spp" value="{spp}"/>
+    <default name="max_depth" value="6"/>
+    <integrator type="whitted">
+        <integer name="max_depth" value="$max_depth"/>
+        {integrator}
+    </integrator>
+    <sensor type="perspective">
+        <float name="fov" value="{fov}"/>
+        <transform name="to_world"><lookat origin="{origin}" target="{target}" up="{up}"/></transform>
+        <film type="hdrfilm">
+            <integer name="width" value="$width"/><integer name="height" value="$height"/>
+            <rfilter type="box"/>
+        </film>
+        <sampler type="stratified">
+            <integer name="sample_count" value="$spp"/><boolean name="jitter" value="false"/>
+        </sampler>
+    </sensor>
+    {body}
+</scene>
+"""
+
+
+def write_scene(folder: Path, xml: str, name: str = "scene.xml") -> Path:
+    path = Path(folder) / name
+    path.write_text(xml)
+    return path
+
+
+def render(path: Path, variant: str = "llvm_ad_rgb", **overrides):
+    """(image as float64 numpy, the scene) rendered by the plugins in ``variant``."""
+    import mitsuba as mi
+
+    import whitted
+    from whitted.loading import load_scene
+
+    whitted.register(variant)
+    scene = load_scene(path, overrides)
+    return np.array(mi.render(scene), dtype=np.float64)[..., :3], scene
+
+
+def save_failure(name: str, **images) -> Path:
+    """Save images (linear RGB arrays) as PNG + EXR under out/test-failures/<name>_<key>; returns the folder."""
+    from whitted.images import save_render
+
+    FAILURES.mkdir(parents=True, exist_ok=True)
+    for key, image in images.items():
+        save_render(FAILURES / f"{name}_{key}.exr", np.asarray(image, dtype=np.float32))
+    return FAILURES
+
+
+@pytest.fixture
+def llvm():
+    """Plugins registered for llvm_ad_rgb, the variant most tests use."""
+    import whitted
+
+    return whitted.register("llvm_ad_rgb")
