@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import mitsuba as mi
 
-from .bsdfs.response import STOCK_BSDFS, is_ours
+from .bsdfs.response import STOCK_BSDFS, is_ours, transmission_lobe
 from .errors import WhittedError
 
 
@@ -70,7 +70,7 @@ def bsdf_effects(bsdf, shape) -> set[str]:
         effects.add("local")
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
         effects.add("reflection")
-    if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
+    if transmission_lobe(flags) is not None:
         effects |= {"refraction", "shadow_filter"}
     if any(key.endswith(".data") for key in mi.traverse(bsdf).keys()):
         effects.add("textures")

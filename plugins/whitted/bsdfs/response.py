@@ -17,7 +17,7 @@ over the hit BSDF) to `response_of(bsdf, si)`, which returns a `WhittedResponse`
 
 Our plugins (`phong`, `passthrough`) answer through their ``whitted_response(si, active)``
 method. Mitsuba's own BSDFs are answered here by `stock_response`, from their flags and their own
-``eval_diffuse_reflectance`` / ``sample`` (restricted to one delta lobe at a time, in Importance
+``eval_diffuse_reflectance`` / ``sample`` (restricted to one specular lobe at a time, in Importance
 mode so that refraction carries no eta^2 radiance factor): diffuse, conductor (any eta/k: the
 sampled weight is its Fresnel reflectance times specular_reflectance), dielectric and
 thindielectric (the Fresnel split, total internal reflection included), and twosided of those.
@@ -90,11 +90,24 @@ def stock_response(bsdf, si, active=True) -> WhittedResponse:
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
         response.reflect_weight, response.reflect_dir = _delta_lobe(
             bsdf, si, mi.BSDFFlags.DeltaReflection, active)
-    if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
-        response.transmit_weight, response.transmit_dir = _delta_lobe(
-            bsdf, si, mi.BSDFFlags.DeltaTransmission, active)
+    lobe = transmission_lobe(flags)
+    if lobe is not None:
+        response.transmit_weight, response.transmit_dir = _delta_lobe(bsdf, si, lobe, active)
         response.refracts = mi.Bool(True)
     return response
+
+
+def transmission_lobe(flags):
+    """The flag of a Mitsuba BSDF's specular transmission, or None.
+
+    dielectric refracts through a DeltaTransmission lobe; thindielectric lets light through
+    unbent through a Null lobe (its straight-on transmission).
+    """
+    if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
+        return mi.BSDFFlags.DeltaTransmission
+    if mi.has_flag(flags, mi.BSDFFlags.Null):
+        return mi.BSDFFlags.Null
+    return None
 
 
 def response_of(bsdf, si, active=True) -> WhittedResponse:
@@ -111,6 +124,6 @@ def shadow_filter_of(bsdf, si, active=True):
     if bsdf.class_name() in GLASS_CLASSES:
         head_on = mi.SurfaceInteraction3f(si)
         head_on.wi = mi.Vector3f(0.0, 0.0, 1.0)  # normal incidence: F0, whatever the ray's angle
-        weight, _ = _delta_lobe(bsdf, head_on, mi.BSDFFlags.DeltaTransmission, active)
+        weight, _ = _delta_lobe(bsdf, head_on, transmission_lobe(bsdf.flags()), active)
         return weight
     return mi.Color3f(0.0)
