@@ -66,6 +66,8 @@ def command_render(args) -> int:
 
     output = Path(args.output) if args.output else _default_output(args.scene)
     output_paths(output)  # check the name and folder before spending time on the render
+    if args.engine == "mitsuba":
+        _use_mitsuba(args.variant)
     image, stats = render_file(args.scene, size=args.size, spp=args.spp, aa=args.aa,
                                max_depth=args.max_depth, variant=args.variant, engine=args.engine)
     exr, png = save_render(output, image)
@@ -77,15 +79,14 @@ def command_render(args) -> int:
 def command_stages(args) -> int:
     from .stages import render_all
 
+    _use_mitsuba(args.variant)
     sheet = render_all(Path(args.scenes), Path(args.out), size=args.size, variant=args.variant)
     print(f"wrote {sheet}")
     return 0
 
 
 def command_effects(args) -> int:
-    import whitted
-
-    whitted.register(args.variant)
+    _use_mitsuba(args.variant)
     from .loading import load_scene
 
     scene = load_scene(args.scene)
@@ -108,6 +109,17 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects}
+
+
+def _use_mitsuba(variant: str | None) -> None:
+    """Choose the variant, register the plugins, and keep Mitsuba's own log to errors: our
+    messages say what matters, once, in one line."""
+    import mitsuba as mi
+
+    import whitted
+
+    whitted.register(variant)
+    mi.set_log_level(mi.LogLevel.Error)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -187,8 +187,11 @@ def output_paths(path: str | os.PathLike) -> tuple[Path, Path]:
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise WhittedError(f"{path}: output folder '{folder}' does not exist")
-    if not os.access(folder, os.W_OK):
-        raise WhittedError(f"{path}: output folder '{folder}' is not writable")
+    try:  # a real probe: permission bits alone say nothing for root or read-only file systems
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError:
+        raise WhittedError(f"{path}: output folder '{folder}' is not writable") from None
     return path.with_suffix(".exr"), path.with_suffix(".png")
 
 
@@ -213,6 +216,8 @@ def save_render(path: str | os.PathLike, rgb: np.ndarray) -> tuple[Path, Path]:
         os.replace(temps[0], exr_path)
         os.replace(temps[1], png_path)
         temps = []
+    except OSError as exc:
+        raise WhittedError(f"{path}: cannot write the output ({exc.strerror or exc})") from None
     finally:
         for temp in temps:
             Path(temp).unlink(missing_ok=True)

@@ -110,7 +110,11 @@ def image(props, plugin: str) -> mi.Texture:
     resolved = str(mi.file_resolver().resolve(filename))
     if not os.path.isfile(resolved):
         fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
-    return mi.load_dict({"type": "bitmap", "filename": resolved})
+    try:
+        return mi.load_dict({"type": "bitmap", "filename": resolved})
+    except RuntimeError as exc:
+        reason = str(exc).strip().splitlines()[-1].split("]")[-1].strip()
+        fail(plugin, "filename", f"'{filename}' cannot be read as an image ({reason})")
 
 
 def reject_unknown(props, plugin: str) -> None:

@@ -15,7 +15,9 @@ The statistics line reads, as POV-Ray's does::
 
 from __future__ import annotations
 
+import math
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,7 +26,8 @@ from .errors import WhittedError
 
 RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
 RAY_LABELS = {"passthrough": "pass-through"}
-MAX_PIXELS = 1 << 26  # 67 M pixels: refused before anything is allocated
+MAX_PIXELS = 1 << 26   # 67 M pixels: refused before anything is allocated
+MAX_SAMPLES = 1 << 31  # camera rays of one render: Dr.Jit indexes arrays with 32-bit integers
 
 
 @dataclass
@@ -86,6 +89,13 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
     scene = load_scene(scene_path, overrides)
     load_s = time.perf_counter() - start
 
+    sensor = scene.sensors()[0]
+    size = sensor.film().crop_size()
+    samples = int(size[0]) * int(size[1]) * int(sensor.sampler().sample_count())
+    if samples > MAX_SAMPLES:
+        raise WhittedError(f"{scene_path}: {size[0]}x{size[1]} pixels x {sensor.sampler().sample_count()} "
+                           f"spp = {samples} camera rays is more than the {MAX_SAMPLES} one render allows")
+
     jit = dr.is_jit_v(mi.Float)
     if jit:
         dr.set_flag(dr.JitFlag.KernelHistory, True)
@@ -96,14 +106,16 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
     except RuntimeError as exc:
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
+    if scene.integrator().should_stop():
+        # Mitsuba answers Ctrl-C by cancelling the render and returning what it has: a partial
+        # image that must not be mistaken for a finished one.
+        raise KeyboardInterrupt
     compile_s = _compile_seconds(dr.kernel_history()) if jit else 0.0
     if jit:
         dr.set_flag(dr.JitFlag.KernelHistory, False)
 
     integrator = scene.integrator()
     rays = integrator.ray_counts() if hasattr(integrator, "ray_counts") else {}
-    sensor = scene.sensors()[0]
-    size = sensor.film().crop_size()
     stats = RenderStats(width=int(size[0]), height=int(size[1]),
                         spp=int(sensor.sampler().sample_count()), engine=chosen,
                         load_s=load_s, compile_s=compile_s, render_s=render_s, rays=rays)
@@ -140,6 +152,11 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
     if spp is not None:
         if spp < 1:
             raise WhittedError(f"--spp {spp}: must be at least 1")
+        side = math.isqrt(spp)
+        if side * side != spp:
+            side += 1
+            warnings.warn(f"--spp {spp}: the stratified sampler takes a square number of samples; "
+                          f"it renders {side * side} ({side}x{side})", RuntimeWarning, stacklevel=2)
         overrides["spp"] = spp
     if max_depth is not None:
         if max_depth < 1:
