@@ -167,7 +167,10 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None):
     values = check_overrides(path, overrides or {})
     check_values(path, {**read_defaults(path), **values})
     try:
-        scene = mi.load_file(str(path), **values)
+        # parallel=False: Mitsuba's parallel loader builds stock plugins on worker threads while
+        # ours run Python; measured, about one load in 40 of a scene with both then failed inside
+        # a stock plugin (std::bad_alloc, basic_string::_M_create). Serial loading never did.
+        scene = mi.load_file(str(path), parallel=False, **values)
     except RuntimeError as exc:
         message = mitsuba_message(exc)
         raise WhittedError(message if str(path) in message else f"{path}: {message}") from None

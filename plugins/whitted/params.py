@@ -83,7 +83,7 @@ def texture(props, plugin: str, name: str, default, *, unit: bool = False) -> mi
     if name in props and isinstance(props.get(name), mi.Object):
         fail(plugin, name, "must be an rgb value, a float or a texture")
     rgb = colour(props, plugin, name, default, unit=unit)
-    return mi.load_dict({"type": "srgb", "color": rgb})
+    return mi.load_dict({"type": "srgb", "color": rgb}, parallel=False)
 
 
 def constant_of(tex: mi.Texture):
@@ -111,7 +111,7 @@ def image(props, plugin: str) -> mi.Texture:
     if not os.path.isfile(resolved):
         fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
     try:
-        return mi.load_dict({"type": "bitmap", "filename": resolved})
+        return mi.load_dict({"type": "bitmap", "filename": resolved}, parallel=False)
     except RuntimeError as exc:
         reason = str(exc).strip().splitlines()[-1].split("]")[-1].strip()
         fail(plugin, "filename", f"'{filename}' cannot be read as an image ({reason})")

@@ -59,7 +59,7 @@ def define():
             if len(nested) > 1:
                 params.fail("passthrough", "bsdf", "takes at most one nested bsdf")
             self.nested = nested[0] if nested else mi.load_dict(
-                {"type": "phong", "diffuse_reflectance": 1.0})
+                {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
             if not (type(self.nested).__name__ == "Phong" or self.nested.class_name() == "SmoothDiffuse"):
                 params.fail("passthrough", "bsdf", "must be a phong or a diffuse (the surface's own look)")
             params.reject_unknown(props, "passthrough")
