@@ -60,6 +60,8 @@ Glass (dielectric) has no local term; its weights are the Fresnel split F / (1 -
 total internal reflection), with no eta^2 radiance factor. Before rendering, the integrator reads
 the scene into an `Effects` record and traces only the kernel sections that record names.
 Rays are counted by kind (camera, shadow, reflected, refracted, pass-through): `ray_counts`.
+Secondary rays start off the surface by 8.9e-5 * (max|p| + 1e-3 * the scene's extent) along the
+normal: in proportion to the scene, so that its size does not change the image.
 
 The tree of branches is traced depth first inside one loop: a lane follows one child and keeps
 its other child (a hit has at most two: mirror and transmitted) in a pending slot for that depth;
@@ -75,6 +77,8 @@ per depth, plus a bitmask of those in use.
     </integrator>
 """
 
+import math
+
 import drjit as dr
 import mitsuba as mi
 
@@ -84,6 +88,9 @@ from ..effects import effects_of
 
 RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
+RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
+SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
+OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
 
 
 def define():
@@ -105,6 +112,31 @@ def define():
         """1 where ``mask`` holds, else 0: a per-lane ray counter increment."""
         return dr.select(mask, mi.UInt32(1), mi.UInt32(0))
 
+    def leave(si, direction, floor):
+        """si.p moved off its surface along the geometric normal, to the side ``direction`` takes.
+
+        The move is RAY_EPSILON * (max|p| + floor), floor = 1e-3 of the scene's extent: in
+        proportion to the scene, so that a scene scaled by 1e-3 or 1e4 renders the same image.
+        (Mitsuba's spawn_ray moves by RAY_EPSILON * (1 + max|p|): its fixed 1 is 9e-5 world units
+        at any scale, a tenth of a 1e-3 sphere's radius: shadows and pass-through go wrong there.)
+        """
+        p = si.p
+        size = dr.maximum(dr.maximum(dr.abs(p.x), dr.abs(p.y)), dr.abs(p.z)) + floor
+        move = RAY_EPSILON * size
+        return p + si.n * dr.select(dr.dot(si.n, direction) >= 0, move, -move)
+
+    def spawn(si, direction, floor):
+        """The ray leaving si along ``direction`` (see `leave`)."""
+        return mi.Ray3f(leave(si, direction, floor), direction, si.time, si.wavelengths)
+
+    def spawn_to(si, target, floor):
+        """The segment from si to ``target``, stopping just short of it (a shadow ray)."""
+        origin = leave(si, target - si.p, floor)
+        to_target = target - origin
+        distance = dr.norm(to_target)  # a unit direction: intersection tests lose float32
+        return mi.Ray3f(origin, to_target / distance, distance * (1.0 - SHADOW_EPSILON),  # digits
+                        si.time, si.wavelengths)                                         # on long ones
+
     class Whitted(mi.SamplingIntegrator):
         __doc__ = __doc__
 
@@ -122,6 +154,7 @@ def define():
             params.reject_unknown(props, "whitted")
             self.effects = None
             self._counts = None
+            self.offset_floor = 0.0
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def prepare(self, scene, sensor=0, spp=0):
@@ -131,6 +164,9 @@ def define():
             self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode,
                                       spp=samples)
             self._counts = dr.zeros(mi.UInt32, len(RAY_KINDS)) if jit else [0] * len(RAY_KINDS)
+            extents = [float(v) for v in scene.bbox().extents()]
+            extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
+            self.offset_floor = OFFSET_FLOOR * max(0.0, extent)
             return self.effects
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
@@ -147,8 +183,9 @@ def define():
         # ---- Shadow rays ----
         def shadow_transmittance(self, scene, si, light_pos, active):
             """(transmittance toward light_pos, shadow rays cast) for lanes ``active``."""
+            floor = self.offset_floor
             if not self.effects.tinted_shadows:
-                blocked = scene.ray_test(si.spawn_ray_to(light_pos), active)
+                blocked = scene.ray_test(spawn_to(si, light_pos, floor), active)
                 return dr.select(blocked, mi.Color3f(0.0), mi.Color3f(1.0)), one_if(active)
 
             def cond(ray, transmittance, alive, layers, cast):
@@ -165,10 +202,10 @@ def define():
                 # Past MAX_SHADOW_LAYERS surfaces the light counts as blocked.
                 transmittance = dr.select(crossing & (layers >= MAX_SHADOW_LAYERS), 0.0, transmittance)
                 alive = crossing & dr.any(transmittance > 0)
-                ray = dr.select(alive, hit_si.spawn_ray_to(light_pos), ray)
+                ray = dr.select(alive, spawn_to(hit_si, light_pos, floor), ray)
                 return ray, transmittance, alive, layers, cast
 
-            state = (si.spawn_ray_to(light_pos),  # shadow segment still to test
+            state = (spawn_to(si, light_pos, floor),  # shadow segment still to test
                      mi.Color3f(1.0),              # what the crossed surfaces let through
                      mi.Bool(active),              # still walking toward the light
                      mi.UInt32(0),                 # surfaces crossed
@@ -239,12 +276,12 @@ def define():
                 if fx.reflection:
                     reflect_weight = weight * response.reflect_weight
                     reflected = deeper & dr.any(reflect_weight > self.min_weight)
-                    reflect_ray = si.spawn_ray(response.reflect_dir)
+                    reflect_ray = spawn(si, response.reflect_dir, self.offset_floor)
                     counts[2] += one_if(reflected)
                 if spawn_transmitted:
                     transmit_weight = weight * response.transmit_weight
                     transmitted = deeper & dr.any(transmit_weight > self.min_weight)
-                    transmit_ray = si.spawn_ray(response.transmit_dir)
+                    transmit_ray = spawn(si, response.transmit_dir, self.offset_floor)
                     counts[3] += one_if(transmitted & response.refracts)
                     counts[4] += one_if(transmitted & negate(response.refracts))
 

@@ -135,7 +135,10 @@ def fresnel(cos_i, eta):
     with np.errstate(divide="ignore", invalid="ignore"):  # 0 / 0 only at grazing TIR, replaced below
         rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
         rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
-    return np.where(tir, 1.0, (rs ** 2 + rp ** 2) / 2), cos_t
+    reflectance = np.where(tir, 1.0, (rs ** 2 + rp ** 2) / 2)
+    # Index-matched (eta = 1): no interface, F = 0 exactly; the rounding of cos_t would leave
+    # F ~ 1e-33 > 0 and a mirror branch traced for nothing.
+    return np.where(eta == 1, 0.0, reflectance), cos_t
 
 
 def mirror(d, n):
