@@ -1,14 +1,18 @@
 """The ``whitted`` command.
 
-    whitted render SCENE [-o OUT.exr] [--size WxH] [--spp N | --aa N] [--max-depth D]
-                         [--variant V] [--engine mitsuba|reference]
+    whitted render SCENE [-o OUT.exr] [--size WxH] [--spp N | --aa N] [--adaptive T]
+                         [--max-depth D] [--variant V] [--engine mitsuba|reference]
     whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
     whitted effects SCENE [--json] [--variant V]
+    whitted compare A.exr B.exr [--json] [--map OUT.png] [--max-flip X] [--max-de X]
+    whitted study SCENE [--size WxH] [--out DIR] [--repeat K] [--variant V]
 
 ``render`` writes OUT.exr (linear float32) and OUT.png (sRGB 8-bit) beside it (default
 out/<scene name>.exr), each under a temporary name then renamed, and prints one statistics line.
 ``stages`` renders every feature stage and writes a titled contact sheet, out/stages.png.
 ``effects`` prints what the whitted integrator will simulate for the scene.
+``compare`` prints the error metrics between two renders (`whitted.compare`).
+``study`` sweeps the accuracy knobs and writes what each costs and buys (`whitted.study`).
 
 A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2;
 Ctrl-C is exit status 130. Neither leaves a partial output file.
@@ -22,6 +26,7 @@ import sys
 import warnings
 from pathlib import Path
 
+from . import compare, study
 from .errors import WhittedError
 
 
@@ -36,6 +41,10 @@ def _parser() -> argparse.ArgumentParser:
     render.add_argument("--size", help="image size WIDTHxHEIGHT (overrides the scene's width/height)")
     render.add_argument("--spp", type=int, help="samples per pixel (overrides the scene's spp)")
     render.add_argument("--aa", type=int, help="n: n x n supersampling at the sub-cell centres (spp = n^2)")
+    render.add_argument("--adaptive", type=float, metavar="T",
+                        help="adaptive supersampling: 1 ray per pixel, then n x n (--aa N, default the "
+                             "scene's or 4) where a pixel's sRGB colour differs from a neighbour's by more "
+                             "than T (0 refines all)")
     render.add_argument("--max-depth", type=int, help="surface interactions per branch (overrides max_depth)")
     render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
     render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
@@ -51,6 +60,9 @@ def _parser() -> argparse.ArgumentParser:
     effects.add_argument("scene")
     effects.add_argument("--json", action="store_true", help="print the Effects record as JSON")
     effects.add_argument("--variant")
+
+    compare.add_parser(commands)
+    study.add_parser(commands)
     return parser
 
 
@@ -69,7 +81,8 @@ def command_render(args) -> int:
     if args.engine == "mitsuba":
         _use_mitsuba(args.variant)
     image, stats = render_file(args.scene, size=args.size, spp=args.spp, aa=args.aa,
-                               max_depth=args.max_depth, variant=args.variant, engine=args.engine)
+                               max_depth=args.max_depth, variant=args.variant, engine=args.engine,
+                               adaptive=args.adaptive)
     exr, png = save_render(output, image)
     print(f"wrote {exr} and {png}")
     print(stats.line())
@@ -108,7 +121,8 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"whitted: warning: {message}", file=sys.stderr)
 
 
-COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects}
+COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects,
+            "compare": compare.run, "study": study.run}
 
 
 def _use_mitsuba(variant: str | None) -> None:

@@ -6,6 +6,8 @@
   the overrides (`whitted.loading`), ``mi.render``; the first-compile time is read from Dr.Jit's
   kernel history (codegen + backend time of the kernels it compiled, 0 on a cache hit).
 - engine "reference": `whitted.reference.render` (numpy, float64), no Mitsuba at all.
+- ``adaptive=T`` (mitsuba only): one ray per pixel, then n x n where a pixel differs from a
+  neighbour by more than T (`whitted.supersampling`); the line then says how many were refined.
 
 The statistics line reads, as POV-Ray's does::
 
@@ -40,13 +42,23 @@ class RenderStats:
     compile_s: float
     render_s: float             # wall time of the render call (compilation included)
     rays: dict = field(default_factory=dict)
+    refined: int | None = None  # adaptive: pixels given n x n rays (spp is then that n x n)
+    threshold: float | None = None
+
+    def sampling(self) -> str:
+        if self.refined is None:
+            return f"{self.spp} spp"
+        side = math.isqrt(self.spp)
+        share = 100.0 * self.refined / max(1, self.width * self.height)
+        return (f"adaptive {side}x{side} above {self.threshold:g}: refined {self.refined} of "
+                f"{self.width * self.height} pixels ({share:.1f} %)")
 
     def line(self) -> str:
         shown = [kind for kind in RAY_KINDS if self.rays.get(kind, 0) or kind in ("camera", "shadow")]
         rays = ", ".join(f"{RAY_LABELS.get(kind, kind)} {self.rays.get(kind, 0)}" for kind in shown)
         total = sum(self.rays.values())
         speed = total / self.render_s / 1e6 if self.render_s > 0 else 0.0
-        return (f"{self.width}x{self.height}, {self.spp} spp, {self.engine}: load {self.load_s:.2f} s, "
+        return (f"{self.width}x{self.height}, {self.sampling()}, {self.engine}: load {self.load_s:.2f} s, "
                 f"compile {self.compile_s:.2f} s, render {self.render_s:.2f} s; rays: {rays} "
                 f"({speed:.2f} Mrays/s)")
 
@@ -67,7 +79,7 @@ def size_overrides(size: str | None) -> dict[str, int]:
     return {"width": width, "height": height}
 
 
-def _compile_seconds(history) -> float:
+def compile_seconds(history) -> float:
     seconds = 0.0
     for kernel in history:
         if str(kernel.get("type")).endswith("JIT"):
@@ -75,8 +87,13 @@ def _compile_seconds(history) -> float:
     return seconds
 
 
-def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
-    """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine."""
+def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
+                   adaptive: float | None = None, aa: int | None = None):
+    """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine.
+
+    ``adaptive``: the threshold of adaptive supersampling, with ``aa`` (default: the scene's own
+    n x n, or 4 x 4 where the scene has one sample per pixel) the n of refined pixels.
+    """
     import whitted
 
     chosen = whitted.register(variant)
@@ -101,8 +118,17 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
         dr.set_flag(dr.JitFlag.KernelHistory, True)
         dr.kernel_history()  # drop what loading left there
     start = time.perf_counter()
+    refined = None
     try:
-        image = np.array(mi.render(scene), dtype=np.float32)
+        if adaptive is None:
+            image = np.array(mi.render(scene), dtype=np.float32)
+        else:
+            from .supersampling import render_adaptive
+
+            scene_side = math.isqrt(int(sensor.sampler().sample_count()))
+            side = aa if aa is not None else (scene_side if scene_side > 1 else 4)
+            result = render_adaptive(scene, adaptive, side, int(size[0]), int(size[1]))
+            image, refined = result.image, result.refined
     except RuntimeError as exc:
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
@@ -110,15 +136,16 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None):
         # Mitsuba answers Ctrl-C by cancelling the render and returning what it has: a partial
         # image that must not be mistaken for a finished one.
         raise KeyboardInterrupt
-    compile_s = _compile_seconds(dr.kernel_history()) if jit else 0.0
+    compile_s = compile_seconds(dr.kernel_history()) if jit else 0.0
     if jit:
         dr.set_flag(dr.JitFlag.KernelHistory, False)
 
     integrator = scene.integrator()
     rays = integrator.ray_counts() if hasattr(integrator, "ray_counts") else {}
-    stats = RenderStats(width=int(size[0]), height=int(size[1]),
-                        spp=int(sensor.sampler().sample_count()), engine=chosen,
-                        load_s=load_s, compile_s=compile_s, render_s=render_s, rays=rays)
+    spp = int(sensor.sampler().sample_count()) if refined is None else side * side
+    stats = RenderStats(width=int(size[0]), height=int(size[1]), spp=spp, engine=chosen,
+                        load_s=load_s, compile_s=compile_s, render_s=render_s, rays=rays,
+                        refined=refined, threshold=adaptive)
     return image[..., :3], stats
 
 
@@ -139,15 +166,22 @@ def render_reference(scene_path, overrides: dict):
 
 def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
-                engine: str = "mitsuba", extra: dict | None = None):
+                engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None):
     """Render ``scene_path`` with the given overrides; returns (image, RenderStats)."""
     overrides: dict[str, object] = dict(extra or {})
     overrides.update(size_overrides(size))
     if spp is not None and aa is not None:
         raise WhittedError("give --spp or --aa, not both")
-    if aa is not None:
-        if aa < 1:
-            raise WhittedError(f"--aa {aa}: must be at least 1 (n x n rays per pixel)")
+    if aa is not None and aa < 1:
+        raise WhittedError(f"--aa {aa}: must be at least 1 (n x n rays per pixel)")
+    if adaptive is not None:
+        if not (isinstance(adaptive, (int, float)) and adaptive >= 0):
+            raise WhittedError(f"--adaptive {adaptive}: the threshold must be a number >= 0")
+        if spp is not None:
+            raise WhittedError("--adaptive takes --aa N (the n x n of refined pixels), not --spp")
+        if engine != "mitsuba":
+            raise WhittedError("--adaptive applies to the mitsuba engine only")
+    elif aa is not None:
         spp = aa * aa
     if spp is not None:
         if spp < 1:
@@ -163,7 +197,7 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
             raise WhittedError(f"--max-depth {max_depth}: must be at least 1")
         overrides["max_depth"] = max_depth
     if engine == "mitsuba":
-        return render_mitsuba(scene_path, overrides, variant)
+        return render_mitsuba(scene_path, overrides, variant, adaptive, aa)
     if engine == "reference":
         if variant is not None:
             raise WhittedError("--variant applies to the mitsuba engine only")
