@@ -1,0 +1,99 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- whitted-mitsuba hard case: the six-rectangle cube seen edge-on: the camera lies in the planes of its top and right faces -->
+<scene version="3.0.0">
+    <default name="width" value="33"/>
+    <default name="height" value="33"/>
+    <default name="spp" value="1"/>
+    <default name="max_depth" value="6"/>
+
+    <integrator type="whitted">
+        <integer name="max_depth" value="$max_depth"/>
+        <rgb name="ambient" value="0.2"/>
+    </integrator>
+
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world">
+            <lookat origin="1, 1, 6" target="1, 1, 0" up="0, 1, 0"/>
+        </transform>
+        <film type="hdrfilm">
+            <integer name="width" value="$width"/>
+            <integer name="height" value="$height"/>
+            <rfilter type="box"/>
+        </film>
+        <sampler type="stratified">
+            <integer name="sample_count" value="$spp"/>
+            <boolean name="jitter" value="false"/>
+        </sampler>
+    </sensor>
+
+    <emitter type="point">
+        <point name="position" x="-3" y="4" z="5"/>
+        <rgb name="intensity" value="1"/>
+    </emitter>
+
+    <bsdf type="phong" id="box">
+        <rgb name="diffuse_reflectance" value="0.2, 0.7, 0.3"/>
+        <rgb name="specular_reflectance" value="0"/>
+    </bsdf>
+
+    <!-- the cube [-1, 1]^3: six rectangles -->
+    <shape type="rectangle">
+        <transform name="to_world">
+            <translate z="1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <rotate y="1" angle="90"/> <translate x="1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world">
+            <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="1"/>
+        </transform>
+        <ref id="box"/>
+    </shape>
+
+    <!-- the floor, y = -1, touching the cube's bottom face (coplanar) -->
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="20"/> <rotate x="1" angle="-90"/> <translate y="-1"/>
+        </transform>
+        <bsdf type="phong">
+            <rgb name="diffuse_reflectance" value="0.4, 0.4, 0.4"/>
+            <rgb name="specular_reflectance" value="0"/>
+        </bsdf>
+    </shape>
+
+    <!-- the wall behind, z = -8 -->
+    <shape type="rectangle">
+        <transform name="to_world">
+            <scale value="20"/> <translate z="-8"/>
+        </transform>
+        <bsdf type="phong">
+            <rgb name="diffuse_reflectance" value="0.5, 0.5, 0.6"/>
+            <rgb name="specular_reflectance" value="0"/>
+        </bsdf>
+    </shape>
+</scene>
