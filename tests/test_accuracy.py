@@ -68,6 +68,23 @@ def test_adaptive_refines_only_where_neighbours_differ(llvm):
     assert stats.rays["camera"] == SIZE * SIZE + 16 * result.refined
 
 
+def test_second_level_at_zero_is_uniform_2n_and_above_every_difference_is_off(llvm):
+    from whitted.supersampling import render_adaptive
+
+    one_level = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE)
+    off = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE, recurse=float("inf"))
+    assert off.split == 0 and np.array_equal(off.image, one_level.image)
+    # Every sub-cell split into 2 x 2: the 2n x 2n sub-cell centres, i.e. uniform 4 x 4.
+    uniform, _ = render(BRIEF, width=SIZE, height=SIZE, spp=16)
+    everywhere = render_adaptive(loaded(), 0.0, 2, SIZE, SIZE, recurse=0.0)
+    assert everywhere.split == SIZE * SIZE * 4
+    assert np.abs(everywhere.image - uniform).max() < 1e-6
+    # In between: some sub-cells split, and the image moves toward uniform 4 x 4.
+    some = render_adaptive(loaded(), 0.0, 2, SIZE, SIZE, recurse=0.3)
+    assert 0 < some.split < SIZE * SIZE * 4
+    assert np.abs(some.image - uniform).mean() < np.abs(one_level.image - uniform).mean()
+
+
 def test_refine_mask_marks_both_sides_of_an_edge():
     from whitted.supersampling import refine_mask
 
@@ -87,7 +104,8 @@ def test_adaptive_is_refused_with_bad_arguments(tmp_path):
 
     out = tmp_path / "x.exr"
     for args in (["--adaptive", "-1"], ["--adaptive", "nan"], ["--adaptive", "0.1", "--spp", "4"],
-                 ["--adaptive", "0.1", "--aa", "0"], ["--adaptive", "0.1", "--engine", "reference"]):
+                 ["--adaptive", "0.1", "--aa", "0"], ["--adaptive", "0.1", "--engine", "reference"],
+                 ["--recurse", "0.3"], ["--adaptive", "0.1", "--recurse", "-1"]):
         assert main(["render", str(BRIEF), "--size", "8x8", "-o", str(out), *args]) == 2, args
         assert not out.exists()
 

@@ -1,7 +1,7 @@
 """The ``whitted`` command.
 
     whitted render SCENE [-o OUT.exr] [--size WxH] [--spp N | --aa N] [--adaptive T]
-                         [--max-depth D] [--variant V] [--engine mitsuba|reference]
+                         [--recurse T2] [--max-depth D] [--variant V] [--engine mitsuba|reference]
     whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
     whitted effects SCENE [--json] [--variant V]
     whitted compare A.exr B.exr [--json] [--map OUT.png] [--max-flip X] [--max-de X]
@@ -45,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="adaptive supersampling: 1 ray per pixel, then n x n (--aa N, default the "
                              "scene's or 4) where a pixel's sRGB colour differs from a neighbour's by more "
                              "than T (0 refines all)")
+    render.add_argument("--recurse", type=float, metavar="T2",
+                        help="with --adaptive: once more inside refined pixels, 2x2 rays in each sub-cell "
+                             "that differs from a neighbouring one by more than T2")
     render.add_argument("--max-depth", type=int, help="surface interactions per branch (overrides max_depth)")
     render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
     render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
@@ -82,7 +85,7 @@ def command_render(args) -> int:
         _use_mitsuba(args.variant)
     image, stats = render_file(args.scene, size=args.size, spp=args.spp, aa=args.aa,
                                max_depth=args.max_depth, variant=args.variant, engine=args.engine,
-                               adaptive=args.adaptive)
+                               adaptive=args.adaptive, recurse=args.recurse)
     exr, png = save_render(output, image)
     print(f"wrote {exr} and {png}")
     print(stats.line())

@@ -44,14 +44,18 @@ class RenderStats:
     rays: dict = field(default_factory=dict)
     refined: int | None = None  # adaptive: pixels given n x n rays (spp is then that n x n)
     threshold: float | None = None
+    recurse: float | None = None  # adaptive's second level: its threshold, sub-cells split
+    split: int = 0
 
     def sampling(self) -> str:
         if self.refined is None:
             return f"{self.spp} spp"
         side = math.isqrt(self.spp)
         share = 100.0 * self.refined / max(1, self.width * self.height)
+        second = (f", split {self.split} sub-cells above {self.recurse:g} into 2x2"
+                  if self.recurse is not None else "")
         return (f"adaptive {side}x{side} above {self.threshold:g}: refined {self.refined} of "
-                f"{self.width * self.height} pixels ({share:.1f} %)")
+                f"{self.width * self.height} pixels ({share:.1f} %){second}")
 
     def line(self) -> str:
         shown = [kind for kind in RAY_KINDS if self.rays.get(kind, 0) or kind in ("camera", "shadow")]
@@ -88,11 +92,13 @@ def compile_seconds(history) -> float:
 
 
 def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
-                   adaptive: float | None = None, aa: int | None = None):
+                   adaptive: float | None = None, aa: int | None = None,
+                   recurse: float | None = None):
     """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine.
 
     ``adaptive``: the threshold of adaptive supersampling, with ``aa`` (default: the scene's own
-    n x n, or 4 x 4 where the scene has one sample per pixel) the n of refined pixels.
+    n x n, or 4 x 4 where the scene has one sample per pixel) the n of refined pixels and
+    ``recurse`` the threshold of its second level (None: none).
     """
     import whitted
 
@@ -118,7 +124,7 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
         dr.set_flag(dr.JitFlag.KernelHistory, True)
         dr.kernel_history()  # drop what loading left there
     start = time.perf_counter()
-    refined = None
+    refined, split = None, 0
     try:
         if adaptive is None:
             image = np.array(mi.render(scene), dtype=np.float32)
@@ -127,8 +133,11 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
 
             scene_side = math.isqrt(int(sensor.sampler().sample_count()))
             side = aa if aa is not None else (scene_side if scene_side > 1 else 4)
-            result = render_adaptive(scene, adaptive, side, int(size[0]), int(size[1]))
-            image, refined = result.image, result.refined
+            if tuple(int(v) for v in sensor.film().size()) != (int(size[0]), int(size[1])):
+                raise WhittedError(f"{scene_path}: --adaptive renders whole films, and this one has "
+                                   f"a crop window")
+            result = render_adaptive(scene, adaptive, side, int(size[0]), int(size[1]), recurse)
+            image, refined, split = result.image, result.refined, result.split
     except RuntimeError as exc:
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
@@ -145,7 +154,7 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
     spp = int(sensor.sampler().sample_count()) if refined is None else side * side
     stats = RenderStats(width=int(size[0]), height=int(size[1]), spp=spp, engine=chosen,
                         load_s=load_s, compile_s=compile_s, render_s=render_s, rays=rays,
-                        refined=refined, threshold=adaptive)
+                        refined=refined, threshold=adaptive, recurse=recurse, split=split)
     return image[..., :3], stats
 
 
@@ -166,7 +175,8 @@ def render_reference(scene_path, overrides: dict):
 
 def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
-                engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None):
+                engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
+                recurse: float | None = None):
     """Render ``scene_path`` with the given overrides; returns (image, RenderStats)."""
     overrides: dict[str, object] = dict(extra or {})
     overrides.update(size_overrides(size))
@@ -181,6 +191,10 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
             raise WhittedError("--adaptive takes --aa N (the n x n of refined pixels), not --spp")
         if engine != "mitsuba":
             raise WhittedError("--adaptive applies to the mitsuba engine only")
+        if recurse is not None and not (isinstance(recurse, (int, float)) and recurse >= 0):
+            raise WhittedError(f"--recurse {recurse}: the threshold must be a number >= 0")
+    elif recurse is not None:
+        raise WhittedError("--recurse is the second level of --adaptive: give --adaptive T too")
     elif aa is not None:
         spp = aa * aa
     if spp is not None:
@@ -197,7 +211,7 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
             raise WhittedError(f"--max-depth {max_depth}: must be at least 1")
         overrides["max_depth"] = max_depth
     if engine == "mitsuba":
-        return render_mitsuba(scene_path, overrides, variant, adaptive, aa)
+        return render_mitsuba(scene_path, overrides, variant, adaptive, aa, recurse)
     if engine == "reference":
         if variant is not None:
             raise WhittedError("--variant applies to the mitsuba engine only")

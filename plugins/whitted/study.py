@@ -9,6 +9,8 @@ truth           n = 16 (16 x 16 rays per pixel at the sub-cell centres), max_dep
 ``aa``          uniform n x n supersampling, n in 1, 2, 3, 4, 6, 8
 ``adaptive``    one ray per pixel, then 4 x 4 where a neighbour differs by more than T
                 (`whitted.supersampling`), T in 0.3, 0.1, 0.03, 0.01, 0.003
+``recursive``   the same, recursing once more: 2 x 2 rays in sub-cells that differ from a
+                neighbouring sub-cell by more than 10 T; T in 0.1, 0.03, 0.01, 0.003
 ``max_depth``   1 .. 10
 ``min_weight``  0, 1/1024, 1/256, 1/64, 1/16 (a branch lighter than this is not traced)
 ``size``        the image at 1/2, 1 and 2 times the study's size (cost only: no error)
@@ -46,11 +48,13 @@ CHECK_SIDE = 48  # pixels of the larger side of the truth's check against the re
 SWEEPS = {
     "aa": [1, 2, 3, 4, 6, 8],
     "adaptive": [0.3, 0.1, 0.03, 0.01, 0.003],
+    "recursive": [0.1, 0.03, 0.01, 0.003],
     "max_depth": list(range(1, 11)),
     "min_weight": [0.0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16],
     "size": [0.5, 1.0, 2.0],
 }
 ADAPTIVE_N = 4
+RECURSE_FACTOR = 10  # the recursive series' second-level threshold: 10 T
 METRICS = ("flip", "de2000_mean", "de2000_p99", "rmse")
 RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
 COLUMNS = ("knob", "value", "n", "max_depth", "min_weight", "width", "height", "refined",
@@ -66,6 +70,7 @@ class Setting:
     width: int
     height: int
     adaptive: float | None = None  # threshold; None: uniform n x n
+    recurse: float | None = None   # adaptive's second-level threshold; None: one level
 
 
 @dataclass
@@ -122,7 +127,7 @@ class Renderer:
             image = supersampling.render_uniform(self.scene, setting.n, setting.width, setting.height)
         else:
             result = supersampling.render_adaptive(self.scene, setting.adaptive, setting.n,
-                                                   setting.width, setting.height)
+                                                   setting.width, setting.height, setting.recurse)
             image, refined = result.image, result.refined
         seconds = time.perf_counter() - start
         compiled = 0.0
@@ -180,6 +185,10 @@ def settings_of(base: Setting) -> list[tuple[str, float, Setting]]:
     for threshold in SWEEPS["adaptive"]:
         runs.append(("adaptive", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
                                                     base.width, base.height, threshold)))
+    for threshold in SWEEPS["recursive"]:
+        runs.append(("recursive", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
+                                                     base.width, base.height, threshold,
+                                                     RECURSE_FACTOR * threshold)))
     for depth in SWEEPS["max_depth"]:
         runs.append(("max_depth", depth, Setting(base.n, depth, base.min_weight, base.width, base.height)))
     for weight in SWEEPS["min_weight"]:
@@ -308,14 +317,20 @@ def adaptive_saving(rows: list[dict]) -> dict | None:
     if not uniform:
         return None
     target = uniform[0]
-    good = [r for r in rows if r["knob"] == "adaptive" and r["flip"] <= target["flip"]]
+    good = [r for r in rows if r["knob"] in ("adaptive", "recursive") and r["flip"] <= target["flip"]]
     if not good:
         return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"], "adaptive": None}
     best = min(good, key=lambda r: r["time_s"])
     return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"],
-            "adaptive": best["value"], "adaptive_time_s": best["time_s"], "adaptive_flip": best["flip"],
+            "knob": best["knob"], "adaptive": best["value"], "adaptive_time_s": best["time_s"], "adaptive_flip": best["flip"],
             "share": best["time_s"] / target["time_s"], "refined": best["refined"],
             "pixels": best["width"] * best["height"]}
+
+
+def describe_adaptive(saving: dict) -> str:
+    second = (f", recursing above {RECURSE_FACTOR * saving['adaptive']:g}"
+              if saving["knob"] == "recursive" else "")
+    return f"Adaptive {ADAPTIVE_N}x{ADAPTIVE_N} at T = {saving['adaptive']:g}{second}"
 
 
 def _cell(value, key: str) -> str:
@@ -360,7 +375,7 @@ def markdown(report: dict) -> str:
             lines.append(f"No adaptive threshold reached the FLIP of uniform {ADAPTIVE_N}x{ADAPTIVE_N} "
                          f"({saving['uniform_flip']:.4g}).")
         else:
-            lines.append(f"Adaptive {ADAPTIVE_N}x{ADAPTIVE_N} at T = {saving['adaptive']:g} reaches the FLIP "
+            lines.append(f"{describe_adaptive(saving)} reaches the FLIP "
                          f"of uniform {ADAPTIVE_N}x{ADAPTIVE_N} ({saving['adaptive_flip']:.4g} <= "
                          f"{saving['uniform_flip']:.4g}) in {100 * saving['share']:.0f} % of its time "
                          f"({saving['adaptive_time_s']:.3f} s against {saving['uniform_time_s']:.3f} s), "
@@ -455,7 +470,7 @@ def run(args) -> int:
               f"{check['flip']:.4g}, ΔE2000 mean {check['de2000_mean']:.4g}, mean |diff| {check['mean_abs']:.3g}")
     saving = adaptive_saving(report["runs"])
     if saving and saving["adaptive"] is not None:
-        print(f"adaptive {ADAPTIVE_N}x{ADAPTIVE_N} at T = {saving['adaptive']:g} reaches uniform "
+        print(f"{describe_adaptive(saving)} reaches uniform "
               f"{ADAPTIVE_N}x{ADAPTIVE_N}'s FLIP in {100 * saving['share']:.0f} % of its time")
     print(f"wrote {', '.join(str(Path(args.out) / name) for name in ('study.json', 'study.csv', 'study.md', 'study.png'))}")
     return 0

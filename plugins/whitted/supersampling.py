@@ -13,7 +13,13 @@ The difference of two colours is the largest channel difference of their sRGB-en
 clamped to [0, 1]: what a viewer sees, so dark and bright edges count alike. T = 0 refines every
 pixel (uniform n x n); a T above every difference (1 or more) refines none (one ray per pixel).
 
-Both passes cast rays through the same code, `render_pixels`: the sensor's `sample_ray` at the film
+3. optionally (``recurse=T2``) once more inside refined pixels: a sub-cell whose ray differs from
+   a neighbouring sub-cell's (same pixel) by more than T2 gets the mean of 2 x 2 rays at the
+   centres of its quarters instead. Edges crossing a pixel get 2n x 2n density where they run,
+   flat parts of the pixel keep n x n. Measured on scenes/brief.xml at 1024x1024: T = 0.03 with
+   T2 = 0.3 beats uniform 4 x 4's FLIP error in about 40 % of its rays.
+
+Every pass casts its rays through the same code, `render_positions`: the sensor's `sample_ray` at the film
 positions, then the scene's integrator's ``sample``, in chunks of at most `CHUNK` rays, so the
 cost is what the rays cost and a 16 x 16 ground truth fits in memory. It matches ``mi.render``
 with the stratified sampler (jitter off) and box filter: the film positions are computed in float32
@@ -39,6 +45,8 @@ class AdaptiveResult:
     pixels: int         # all pixels
     n: int              # n of the refined pixels
     threshold: float
+    recurse: float | None = None  # threshold of the second level (None: no second level)
+    split: int = 0                # sub-cells given 2 x 2 rays by the second level
 
 
 def film_positions(xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: int):
@@ -58,12 +66,11 @@ def film_positions(xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: i
             (fy * (f32(1) / f32(height))).ravel().astype(f32))
 
 
-def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: int,
-                  *, seed: int = 0) -> np.ndarray:
-    """Mean radiance of n x n rays at the sub-cell centres of each pixel (xs[k], ys[k]): (K, 3).
+def render_positions(scene, fx: np.ndarray, fy: np.ndarray, *, seed: int = 0) -> np.ndarray:
+    """Radiance of one camera ray through each film position (fx[k], fy[k]) in [0, 1]^2: (N, 3).
 
-    The image has ``width`` x ``height`` pixels over the sensor's whole film (same aspect ratio).
-    The integrator's ray counters keep counting: call its ``prepare`` once before a render.
+    In chunks of at most `CHUNK` rays. The integrator's ray counters keep counting: call its
+    ``prepare`` once before a render.
     """
     import drjit as dr
     import mitsuba as mi
@@ -71,30 +78,83 @@ def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, hei
     sensor = scene.sensors()[0]
     integrator = scene.integrator()
     sampler = sensor.sampler().fork()
-    per_pixel = n * n
-    out = np.zeros((len(xs), 3), dtype=np.float64)
-    step = max(1, CHUNK // per_pixel)
-    for start in range(0, len(xs), step):
-        stop = min(len(xs), start + step)
-        fx, fy = film_positions(xs[start:stop], ys[start:stop], n, width, height)
+    out = np.zeros((len(fx), 3), dtype=np.float64)
+    for start in range(0, len(fx), CHUNK):
+        stop = min(len(fx), start + CHUNK)
         if dr.is_jit_v(mi.Float):
-            sampler.seed(seed + start, len(fx))  # unused by `whitted`; stock integrators draw from it
+            sampler.seed(seed + start, stop - start)  # unused by `whitted`; stock integrators draw from it
             rays, ray_weight = sensor.sample_ray(mi.Float(sensor.shutter_open()), mi.Float(0.0),
-                                                 mi.Point2f(fx, fy), mi.Point2f(0.5))
+                                                 mi.Point2f(fx[start:stop], fy[start:stop]),
+                                                 mi.Point2f(0.5))
             radiance, _, _ = integrator.sample(scene, sampler, rays, None, mi.Bool(True))
             radiance = mi.Color3f(radiance) * mi.Color3f(ray_weight)
             dr.eval(radiance)
-            values = np.array(radiance, dtype=np.float64).reshape(3, -1).T
+            out[start:stop] = np.array(radiance, dtype=np.float64).reshape(3, -1).T
         else:  # scalar variants: one ray at a time (slow; for small checks)
-            values = np.zeros((len(fx), 3))
-            for k, (x, y) in enumerate(zip(fx, fy)):
-                sampler.seed(seed + start * per_pixel + k)
+            for k in range(start, stop):
+                sampler.seed(seed + k)
                 ray, ray_weight = sensor.sample_ray(sensor.shutter_open(), 0.0,
-                                                    mi.Point2f(float(x), float(y)), mi.Point2f(0.5))
+                                                    mi.Point2f(float(fx[k]), float(fy[k])), mi.Point2f(0.5))
                 radiance, _, _ = integrator.sample(scene, sampler, ray, None, True)
-                values[k] = np.array(mi.Color3f(radiance) * mi.Color3f(ray_weight))
-        out[start:stop] = values.reshape(stop - start, per_pixel, 3).mean(axis=1)
+                out[k] = np.array(mi.Color3f(radiance) * mi.Color3f(ray_weight))
     return out
+
+
+def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: int,
+                  *, seed: int = 0, samples: bool = False) -> np.ndarray:
+    """Mean radiance of n x n rays at the sub-cell centres of each pixel (xs[k], ys[k]): (K, 3).
+
+    The image has ``width`` x ``height`` pixels over the sensor's whole film (same aspect ratio).
+    ``samples``: return every ray's radiance instead, (K, n, n, 3) indexed [pixel, row, column].
+    """
+    values = np.zeros((len(xs), n, n, 3))
+    step = max(1, CHUNK // (n * n))  # pixels per batch: the positions stay small too
+    for start in range(0, len(xs), step):
+        stop = min(len(xs), start + step)
+        fx, fy = film_positions(xs[start:stop], ys[start:stop], n, width, height)
+        values[start:stop] = render_positions(scene, fx, fy, seed=seed + start * n * n).reshape(
+            stop - start, n, n, 3)
+    return values if samples else values.mean(axis=(1, 2))
+
+
+def split_cells(cells: np.ndarray, threshold: float) -> np.ndarray:
+    """(K, n, n) bool: sub-cells whose sRGB colour differs from a 4-neighbour's in its pixel by
+    more than ``threshold`` (the same test as `refine_mask`, one level down; 0 splits all)."""
+    if threshold <= 0:
+        return np.ones(cells.shape[:3], dtype=bool)
+    seen = linear_to_srgb(np.clip(np.nan_to_num(cells, nan=0.0), 0.0, 1.0))
+    split = np.zeros(cells.shape[:3], dtype=bool)
+    across = np.abs(seen[:, :, 1:] - seen[:, :, :-1]).max(axis=-1) > threshold
+    split[:, :, 1:] |= across
+    split[:, :, :-1] |= across
+    down = np.abs(seen[:, 1:] - seen[:, :-1]).max(axis=-1) > threshold
+    split[:, 1:] |= down
+    split[:, :-1] |= down
+    return split
+
+
+def render_split_cells(scene, xs, ys, cells: np.ndarray, split: np.ndarray, width: int,
+                       height: int, *, seed: int = 0) -> np.ndarray:
+    """``cells`` (K, n, n, 3) with each split sub-cell replaced by the mean of 2 x 2 rays at the
+    centres of its quarters (which are sub-cell centres of a 2n x 2n grid)."""
+    k, row, col = np.nonzero(split)
+    if len(k) == 0:
+        return cells
+    n = cells.shape[1]
+    f32 = np.float32
+    inv = f32(1) / f32(2 * n)
+    quarter = np.arange(2, dtype=f32)
+    gx = (f32(2) * col.astype(f32))[:, None, None] + quarter[None, None, :]  # (S, dy, dx)
+    gy = (f32(2) * row.astype(f32))[:, None, None] + quarter[None, :, None]
+    fx = xs[k].astype(f32)[:, None, None] + (gx + f32(0.5)) * inv
+    fy = ys[k].astype(f32)[:, None, None] + (gy + f32(0.5)) * inv
+    fx, fy = np.broadcast_arrays(fx, fy)
+    fx = (fx * (f32(1) / f32(width))).ravel().astype(f32)
+    fy = (fy * (f32(1) / f32(height))).ravel().astype(f32)
+    quarters = render_positions(scene, fx, fy, seed=seed).reshape(len(k), 4, 3)
+    cells = cells.copy()
+    cells[k, row, col] = quarters.mean(axis=1)
+    return cells
 
 
 def render_uniform(scene, n: int, width: int, height: int) -> np.ndarray:
@@ -120,10 +180,17 @@ def refine_mask(image: np.ndarray, threshold: float) -> np.ndarray:
     return mask
 
 
-def render_adaptive(scene, threshold: float, n: int, width: int, height: int) -> AdaptiveResult:
-    """One ray per pixel, then n x n where `refine_mask` says (see the module's manual)."""
+def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
+                    recurse: float | None = None) -> AdaptiveResult:
+    """One ray per pixel, then n x n where `refine_mask` says (see the module's manual).
+
+    ``recurse``: once more inside refined pixels: a sub-cell whose ray differs from a
+    neighbouring sub-cell's by more than ``recurse`` gets 2 x 2 rays instead (`split_cells`).
+    """
     if not threshold >= 0:  # also refuses NaN
         raise WhittedError(f"--adaptive {threshold}: the threshold must be a number >= 0")
+    if recurse is not None and not recurse >= 0:
+        raise WhittedError(f"--recurse {recurse}: the threshold must be a number >= 0")
     if n < 1:
         raise WhittedError(f"--aa {n}: must be at least 1 (n x n rays per refined pixel)")
     _prepare(scene, n)
@@ -131,11 +198,18 @@ def render_adaptive(scene, threshold: float, n: int, width: int, height: int) ->
     first = render_pixels(scene, xs.ravel(), ys.ravel(), 1, width, height)
     image = first.reshape(height, width, 3)
     mask = refine_mask(image, threshold)
-    refined = int(mask.sum())
+    refined, split_count = int(mask.sum()), 0
     if refined and n > 1:
         ry, rx = np.nonzero(mask)
-        image[ry, rx] = render_pixels(scene, rx, ry, n, width, height, seed=width * height)
-    return AdaptiveResult(image.astype(np.float32), refined, width * height, n, threshold)
+        cells = render_pixels(scene, rx, ry, n, width, height, seed=width * height, samples=True)
+        if recurse is not None:
+            split = split_cells(cells, recurse)
+            split_count = int(split.sum())
+            cells = render_split_cells(scene, rx, ry, cells, split, width, height,
+                                       seed=width * height * (1 + n * n))
+        image[ry, rx] = cells.mean(axis=(1, 2))
+    return AdaptiveResult(image.astype(np.float32), refined, width * height, n, threshold,
+                          recurse, split_count)
 
 
 def _prepare(scene, n: int) -> None:
