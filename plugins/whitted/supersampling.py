@@ -19,11 +19,12 @@ pixel (uniform n x n); a T above every difference (1 or more) refines none (one 
    flat parts of the pixel keep n x n. Measured on scenes/brief.xml at 1024x1024: T = 0.03 with
    T2 = 0.3 beats uniform 4 x 4's FLIP error in about 40 % of its rays.
 
-Every pass casts its rays through the same code, `render_positions`: the sensor's `sample_ray` at the film
-positions, then the scene's integrator's ``sample``, in chunks of at most `CHUNK` rays, so the
-cost is what the rays cost and a 16 x 16 ground truth fits in memory. It matches ``mi.render``
-with the stratified sampler (jitter off) and box filter: the film positions are computed in float32
-as Mitsuba computes them; only the order of the n x n additions differs (float rounding, < 1e-6).
+Every pass casts its rays through the same code: the sensor's `sample_ray` at the film positions
+(computed inside the kernel), the scene's integrator's ``sample``, and the mean of each pixel's
+rays (``dr.block_sum``), in chunks of at most `CHUNK` rays: the cost is what the rays cost, and a
+16 x 16 ground truth fits in memory. It matches ``mi.render`` with the stratified sampler (jitter
+off) and box filter: the film positions are computed in float32 as Mitsuba computes them; only the
+order of the n x n additions differs (float rounding, < 1e-6).
 """
 
 from __future__ import annotations
@@ -49,54 +50,81 @@ class AdaptiveResult:
     split: int = 0                # sub-cells given 2 x 2 rays by the second level
 
 
-def film_positions(xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: int):
-    """Film positions in [0, 1]^2 of the n x n sub-cell centres of pixels (xs, ys), float32.
+def film_positions(xs, ys, kx, ky, m: int, width: int, height: int):
+    """Film positions in [0, 1]^2 of the sub-cell centres (kx, ky) of an m x m grid in pixels
+    (xs, ys), float32 numpy arrays (the scalar variants' path; `_trace_units` is the same sum).
 
-    Pixel-major: the n * n samples of one pixel are consecutive. The arithmetic is Mitsuba's:
-    the stratified sampler's offset (i + 0.5) * (1 / n), added to the pixel's integer corner, then
-    times 1 / width (all float32), so that the rays are the ones ``mi.render`` casts.
+    The arithmetic is Mitsuba's: the stratified sampler's offset (k + 0.5) * (1 / m), added to the
+    pixel's integer corner, then times 1 / width, all in float32, so that the rays are the ones
+    ``mi.render`` casts.
     """
     f32 = np.float32
-    inv_n = f32(1) / f32(n)
-    offsets = (np.arange(n, dtype=f32) + f32(0.5)) * inv_n
-    fx = xs.astype(f32)[:, None, None] + offsets[None, None, :]  # (K, j, i)
-    fy = ys.astype(f32)[:, None, None] + offsets[None, :, None]
-    fx, fy = np.broadcast_arrays(fx, fy)
-    return ((fx * (f32(1) / f32(width))).ravel().astype(f32),
-            (fy * (f32(1) / f32(height))).ravel().astype(f32))
+    inv_m = f32(1) / f32(m)
+    fx = (np.asarray(xs).astype(f32) + (np.asarray(kx).astype(f32) + f32(0.5)) * inv_m)
+    fy = (np.asarray(ys).astype(f32) + (np.asarray(ky).astype(f32) + f32(0.5)) * inv_m)
+    return fx * (f32(1) / f32(width)), fy * (f32(1) / f32(height))
 
 
-def render_positions(scene, fx: np.ndarray, fy: np.ndarray, *, seed: int = 0) -> np.ndarray:
-    """Radiance of one camera ray through each film position (fx[k], fy[k]) in [0, 1]^2: (N, 3).
-
-    In chunks of at most `CHUNK` rays. The integrator's ray counters keep counting: call its
-    ``prepare`` once before a render.
-    """
+def _trace_units(scene, xs, ys, kx, ky, m: int, g: int, width: int, height: int, *,
+                 seed: int, samples: bool) -> np.ndarray:
+    """Trace g x g rays in each unit k: the sub-cells (kx[k] + a, ky[k] + b), a, b < g, of an
+    m x m grid in pixel (xs[k], ys[k]). Returns the mean radiance per unit (K, 3), or with
+    ``samples`` every ray's (K, g, g, 3) [unit, b, a]."""
     import drjit as dr
     import mitsuba as mi
 
     sensor = scene.sensors()[0]
     integrator = scene.integrator()
     sampler = sensor.sampler().fork()
-    out = np.zeros((len(fx), 3), dtype=np.float64)
-    for start in range(0, len(fx), CHUNK):
-        stop = min(len(fx), start + CHUNK)
-        if dr.is_jit_v(mi.Float):
-            sampler.seed(seed + start, stop - start)  # unused by `whitted`; stock integrators draw from it
-            rays, ray_weight = sensor.sample_ray(mi.Float(sensor.shutter_open()), mi.Float(0.0),
-                                                 mi.Point2f(fx[start:stop], fy[start:stop]),
-                                                 mi.Point2f(0.5))
-            radiance, _, _ = integrator.sample(scene, sampler, rays, None, mi.Bool(True))
-            radiance = mi.Color3f(radiance) * mi.Color3f(ray_weight)
-            dr.eval(radiance)
-            out[start:stop] = np.array(radiance, dtype=np.float64).reshape(3, -1).T
-        else:  # scalar variants: one ray at a time (slow; for small checks)
-            for k in range(start, stop):
-                sampler.seed(seed + k)
-                ray, ray_weight = sensor.sample_ray(sensor.shutter_open(), 0.0,
-                                                    mi.Point2f(float(fx[k]), float(fy[k])), mi.Point2f(0.5))
-                radiance, _, _ = integrator.sample(scene, sampler, ray, None, True)
-                out[k] = np.array(mi.Color3f(radiance) * mi.Color3f(ray_weight))
+    per_unit = g * g
+    out = np.zeros((len(xs), g, g, 3) if samples else (len(xs), 3))
+    step = max(1, CHUNK // per_unit)
+    inv_m = float(np.float32(1) / np.float32(m))  # float32 values, exact as Python floats
+    inv_w = float(np.float32(1) / np.float32(width))
+    inv_h = float(np.float32(1) / np.float32(height))
+    for start in range(0, len(xs), step):
+        stop = min(len(xs), start + step)
+        count = (stop - start) * per_unit
+        if not dr.is_jit_v(mi.Float):  # scalar variants: one ray at a time (slow; small checks)
+            rays_out = np.zeros((stop - start, g, g, 3))
+            for unit in range(start, stop):
+                for b in range(g):
+                    for a in range(g):
+                        fx, fy = film_positions(xs[unit], ys[unit], kx[unit] + a, ky[unit] + b, m,
+                                                width, height)
+                        sampler.seed(seed + unit * per_unit + b * g + a)
+                        ray, weight = sensor.sample_ray(sensor.shutter_open(), 0.0,
+                                                        mi.Point2f(float(fx), float(fy)), mi.Point2f(0.5))
+                        radiance, _, _ = integrator.sample(scene, sampler, ray, None, True)
+                        rays_out[unit - start, b, a] = np.array(mi.Color3f(radiance) * mi.Color3f(weight))
+            out[start:stop] = rays_out if samples else rays_out.mean(axis=(1, 2))
+            continue
+        # Opaque constants: one kernel serves every grid, size and chunk (no recompiling).
+        group, side = dr.opaque(mi.UInt32, per_unit), dr.opaque(mi.UInt32, g)
+        scale_m = dr.opaque(mi.Float, inv_m)
+        scale_w, scale_h = dr.opaque(mi.Float, inv_w), dr.opaque(mi.Float, inv_h)
+        lane = dr.arange(mi.UInt32, count)
+        unit, within = lane // group, lane % group
+        def pick(values):
+            return dr.gather(mi.UInt32, mi.UInt32(np.ascontiguousarray(values[start:stop], dtype=np.uint32)), unit)
+        x, y = pick(xs), pick(ys)
+        sub_x, sub_y = pick(kx) + within % side, pick(ky) + within // side
+        fx = (mi.Float(x) + (mi.Float(sub_x) + 0.5) * scale_m) * scale_w
+        fy = (mi.Float(y) + (mi.Float(sub_y) + 0.5) * scale_m) * scale_h
+        sampler.seed(seed + start * per_unit, count)  # unused by `whitted`; stock integrators draw from it
+        rays, weight = sensor.sample_ray(mi.Float(sensor.shutter_open()), mi.Float(0.0),
+                                         mi.Point2f(fx, fy), mi.Point2f(0.5))
+        radiance, _, _ = integrator.sample(scene, sampler, rays, None, mi.Bool(True))
+        radiance = mi.Color3f(radiance) * mi.Color3f(weight)
+        channels = [radiance[c] + dr.zeros(mi.Float, count) for c in range(3)]  # full width
+        dr.eval(channels)  # one tracing kernel for the three channels, before any reduction
+        if samples:
+            values = np.stack([np.array(c, dtype=np.float64) for c in channels], axis=-1)
+            out[start:stop] = values.reshape(stop - start, g, g, 3)
+        else:
+            sums = [dr.block_sum(c, per_unit) for c in channels]
+            dr.eval(sums)
+            out[start:stop] = np.stack([np.array(c, dtype=np.float64) for c in sums], axis=-1) / per_unit
     return out
 
 
@@ -106,15 +134,10 @@ def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, hei
 
     The image has ``width`` x ``height`` pixels over the sensor's whole film (same aspect ratio).
     ``samples``: return every ray's radiance instead, (K, n, n, 3) indexed [pixel, row, column].
+    The integrator's ray counters keep counting: call its ``prepare`` once before a render.
     """
-    values = np.zeros((len(xs), n, n, 3))
-    step = max(1, CHUNK // (n * n))  # pixels per batch: the positions stay small too
-    for start in range(0, len(xs), step):
-        stop = min(len(xs), start + step)
-        fx, fy = film_positions(xs[start:stop], ys[start:stop], n, width, height)
-        values[start:stop] = render_positions(scene, fx, fy, seed=seed + start * n * n).reshape(
-            stop - start, n, n, 3)
-    return values if samples else values.mean(axis=(1, 2))
+    zeros = np.zeros(len(xs), dtype=np.uint32)
+    return _trace_units(scene, xs, ys, zeros, zeros, n, n, width, height, seed=seed, samples=samples)
 
 
 def split_cells(cells: np.ndarray, threshold: float) -> np.ndarray:
@@ -141,19 +164,10 @@ def render_split_cells(scene, xs, ys, cells: np.ndarray, split: np.ndarray, widt
     if len(k) == 0:
         return cells
     n = cells.shape[1]
-    f32 = np.float32
-    inv = f32(1) / f32(2 * n)
-    quarter = np.arange(2, dtype=f32)
-    gx = (f32(2) * col.astype(f32))[:, None, None] + quarter[None, None, :]  # (S, dy, dx)
-    gy = (f32(2) * row.astype(f32))[:, None, None] + quarter[None, :, None]
-    fx = xs[k].astype(f32)[:, None, None] + (gx + f32(0.5)) * inv
-    fy = ys[k].astype(f32)[:, None, None] + (gy + f32(0.5)) * inv
-    fx, fy = np.broadcast_arrays(fx, fy)
-    fx = (fx * (f32(1) / f32(width))).ravel().astype(f32)
-    fy = (fy * (f32(1) / f32(height))).ravel().astype(f32)
-    quarters = render_positions(scene, fx, fy, seed=seed).reshape(len(k), 4, 3)
+    quarters = _trace_units(scene, xs[k], ys[k], 2 * col, 2 * row, 2 * n, 2, width, height,
+                            seed=seed, samples=False)
     cells = cells.copy()
-    cells[k, row, col] = quarters.mean(axis=1)
+    cells[k, row, col] = quarters
     return cells
 
 
