@@ -131,11 +131,17 @@ CUBE_FACES = [
 CUBE_PLACE = '<scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>'
 
 
+# Each face reaches 1e-5 past the cube's edges (scaled by 1.00001 in its own plane): Mitsuba's
+# rectangles are not watertight, and a ray exactly through an edge slipped between two faces.
+CUBE_OVERLAP = '<scale x="1.00001" y="1.00001"/>'
+
+
 def cube() -> str:
     faces = "".join(
-        f"    <!-- cube face {label} -->\n" + rectangle(f"{face} {CUBE_PLACE}", "orange")
+        f"    <!-- cube face {label} -->\n" + rectangle(f"{CUBE_OVERLAP} {face} {CUBE_PLACE}", "orange")
         for label, face in CUBE_FACES)
-    return "\n    <!-- The orange cube: six rectangles -->\n" + faces
+    return ("\n    <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray "
+            "slips between two -->\n" + faces)
 
 
 def stage_scene(k: int, shadow_mode: str | None = None) -> str:

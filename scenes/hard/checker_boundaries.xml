@@ -62,7 +62,7 @@
         <ref id="trunc"/>
     </shape>
 
-    <!-- the floor, y = -6.3 (3.3 below the camera: no pixel-centre ray meets an integer line exactly) -->
+    <!-- the floor, y = -6.3 (3.3 below the camera): the centre column runs along its cell line z = -2 too; no other pixel-centre ray meets an integer line exactly -->
     <shape type="rectangle">
         <transform name="to_world">
             <scale value="20"/> <rotate x="1" angle="-90"/> <translate y="-6.3"/>

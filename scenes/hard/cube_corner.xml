@@ -38,39 +38,40 @@
     </bsdf>
 
     <!-- the cube [-1, 1]^3: six rectangles -->
+    <!-- each face reaches 1e-5 past the cube's edges (scaled by 1.00001 in its own plane): Mitsuba's rectangles are not watertight, and a ray exactly through an edge slipped between two faces -->
     <shape type="rectangle">
         <transform name="to_world">
-            <translate z="1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <translate z="1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="90"/> <translate x="1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="90"/> <translate x="1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="1"/>
         </transform>
         <ref id="box"/>
     </shape>

@@ -43,39 +43,40 @@
     </bsdf>
 
     <!-- cube A, [-2, 0] x [-1, 1] x [-1, 1]: six rectangles -->
+    <!-- each face reaches 1e-5 past the cube's edges (scaled by 1.00001 in its own plane): Mitsuba's rectangles are not watertight, and a ray exactly through an edge slipped between two faces -->
     <shape type="rectangle">
         <transform name="to_world">
-            <translate z="1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <translate z="1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="180"/> <translate z="-1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="180"/> <translate z="-1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="90"/> <translate x="1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="90"/> <translate x="1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="-90"/> <translate x="-1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="-90"/> <translate x="-1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="-90"/> <translate y="1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="-90"/> <translate y="1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="90"/> <translate y="-1"/> <translate x="-1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="90"/> <translate y="-1"/> <translate x="-1"/>
         </transform>
         <ref id="red"/>
     </shape>
@@ -83,37 +84,37 @@
     <!-- cube B, [0, 2] x [-1, 1] x [-1, 1]: its -x face coincides with A's +x face: six rectangles -->
     <shape type="rectangle">
         <transform name="to_world">
-            <translate z="1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <translate z="1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="180"/> <translate z="-1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="180"/> <translate z="-1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="90"/> <translate x="1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="90"/> <translate x="1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="-90"/> <translate x="-1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="-90"/> <translate x="-1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="-90"/> <translate y="1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="-90"/> <translate y="1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="90"/> <translate y="-1"/> <translate x="1"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="90"/> <translate y="-1"/> <translate x="1"/>
         </transform>
         <ref id="blue"/>
     </shape>

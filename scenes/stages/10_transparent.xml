@@ -112,46 +112,46 @@
         <ref id="red"/>
     </shape>
 
-    <!-- The orange cube: six rectangles -->
+    <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray slips between two -->
     <!-- cube face +z -->
     <shape type="rectangle">
         <transform name="to_world">
-            <translate z="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <translate z="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -z -->
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face +x -->
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="90"/> <translate x="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="90"/> <translate x="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -x -->
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face +y -->
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -y -->
     <shape type="rectangle">
         <transform name="to_world">
-            <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
+            <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
