@@ -93,8 +93,9 @@ def constant_of(tex: mi.Texture):
     return tex.mean()
 
 
-def image(props, plugin: str) -> mi.Texture:
-    """The image of a mapping texture: a nested `bitmap` named 'image', or a 'filename' string."""
+def image(props, plugin: str, wrap_mode: str = "repeat") -> mi.Texture:
+    """The image of a mapping texture: a nested `bitmap` named 'image', or a 'filename' string
+    (loaded as a bilinear bitmap with ``wrap_mode``)."""
     has_image, has_file = "image" in props, "filename" in props
     if has_image == has_file:
         fail(plugin, "image", "is required: give a nested <texture type=\"bitmap\" name=\"image\"> "
@@ -111,7 +112,8 @@ def image(props, plugin: str) -> mi.Texture:
     if not os.path.isfile(resolved):
         fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
     try:
-        return mi.load_dict({"type": "bitmap", "filename": resolved}, parallel=False)
+        return mi.load_dict({"type": "bitmap", "filename": resolved, "wrap_mode": wrap_mode},
+                            parallel=False)
     except RuntimeError as exc:
         reason = str(exc).strip().splitlines()[-1].split("]")[-1].strip()
         fail(plugin, "filename", f"'{filename}' cannot be read as an image ({reason})")

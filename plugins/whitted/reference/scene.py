@@ -290,7 +290,7 @@ class Params:
             self.r.fail(child, f"parameter '{name}' must be {'> 0' if positive else 'finite'}")
         return value
 
-    def integer(self, name, default, minimum=None):
+    def integer(self, name, default, minimum=None, maximum=None):
         child = self._take(name, ("integer",))
         if child is None:
             return default
@@ -300,6 +300,8 @@ class Params:
             self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not an integer")
         if minimum is not None and value < minimum:
             self.r.fail(child, f"parameter '{name}' must be >= {minimum}")
+        if maximum is not None and value > maximum:
+            self.r.fail(child, f"parameter '{name}' must be <= {maximum}")
         return value
 
     def boolean(self, name, default):
@@ -443,6 +445,8 @@ class Reader:
             if len(images) + (filename is not None) != 1 or any(i.get("type") != "bitmap" for i in images):
                 self.fail(elem, "needs exactly one image: a nested bitmap named 'image' or a 'filename'")
             image = self.texture(images[0]) if images else self.load_image(elem, filename, False)
+            if kind == "spheremap" and not images:
+                image.wrap_mode = "clamp"  # s = 0 and s = 1 are opposite sides: no wrapping
             if kind == "spheremap":
                 tex = Spheremap(image)
             else:
@@ -578,7 +582,7 @@ class Reader:
         if elem.get("type") != "whitted":
             self.fail(elem, "the reference only renders integrator type 'whitted'")
         it = Integrator(
-            max_depth=p.integer("max_depth", 6, minimum=1), ambient=p.rgb("ambient", 0.2),
+            max_depth=p.integer("max_depth", 6, minimum=1, maximum=32), ambient=p.rgb("ambient", 0.2),
             falloff=p.string("falloff", "none", ("none", "inverse_square")),
             shadows=p.boolean("shadows", True),
             shadow_mode=p.string("shadow_mode", "tinted", ("tinted", "opaque")),

@@ -200,9 +200,10 @@ class Tracer:
         for light in self.scene.lights:
             to_light = light.position - hit.p
             dist = np.linalg.norm(to_light, axis=1)
-            l = to_light / dist[:, None]
+            # A light exactly on the point (dist 0) has no direction: it does not light it.
+            l = to_light / np.where(dist > 0, dist, 1.0)[:, None]
             cos = dot(hit.n, l)
-            lit = cos > 0
+            lit = (cos > 0) & (dist > 0)
             if not lit.any():
                 continue
             e = light.intensity / (dist[lit, None] ** 2 if self.it.falloff == "inverse_square" else 1.0)

@@ -13,7 +13,8 @@ Sphere image mapping by arcsine (:monosp:`spheremap`)
    - required, or:
  * - filename
    - string
-   - ... the path of an image file, loaded as a default ``bitmap`` (bilinear, repeat).
+   - ... the path of an image file, loaded as a ``bitmap`` (bilinear, wrap_mode clamp: the
+     image's left and right edges are opposite sides of the sphere, so it does not wrap).
    -
 
 The brief's mapping for a textured sphere, from the unit world-space shading normal n at the hit
@@ -49,7 +50,9 @@ def define():
 
         def __init__(self, props):
             super().__init__(props)
-            self.image = params.image(props, "spheremap")
+            # s = 0 and s = 1 (n.x = -1 and +1) are opposite sides of the sphere: a filename's
+            # image is read with wrap_mode "clamp", so that n.x = 1 does not blend in column 0.
+            self.image = params.image(props, "spheremap", wrap_mode="clamp")
             params.reject_unknown(props, "spheremap")
 
         @staticmethod
