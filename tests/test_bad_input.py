@@ -93,6 +93,16 @@ SCENE_CASES = [
      ["sample_count", "at least 1"]),
     ("max_depth_zero", mutate(STAGE, '<default name="max_depth" value="6"/>',
                               '<default name="max_depth" value="0"/>'), [], {}, ["max_depth", "at least 1"]),
+    ("max_depth_too_deep", mutate(STAGE, '<default name="max_depth" value="6"/>',
+                                  '<default name="max_depth" value="40"/>'), [], {}, ["max_depth", "<= 32"]),
+    ("default_without_value", mutate(STAGE, '<default name="spp" value="1"/>', '<default name="spp"/>'), [], {},
+     ["<default name=\"spp\">", "value"]),
+    ("integer_overflow", mutate(STAGE, '<default name="max_depth" value="6"/>',
+                                '<default name="max_depth" value="4294967297"/>'), [], {},
+     ["max_depth", "32-bit"]),
+    ("film_too_large", mutate(mutate(STAGE, '<integer name="width" value="$width"/>', '<integer name="width" value="100000"/>'),
+                              '<integer name="height" value="$height"/>', '<integer name="height" value="100000"/>'),
+     [], {}, ["100000x100000", "more than"]),
     ("max_depth_not_integer", mutate(STAGE, '<default name="max_depth" value="6"/>',
                                      '<default name="max_depth" value="2.5"/>'), [], {}, ["max_depth"]),
     ("transmittance_above_one", with_material(
@@ -171,7 +181,7 @@ def test_bad_scene_is_one_line_and_exit_2_and_writes_nothing(case, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     before = prepared_folder(out)
-    size = [] if name == "resolution_zero" else ["--size", "16x16"]
+    size = [] if name in ("resolution_zero", "film_too_large") else ["--size", "16x16"]
     result, seconds = run_cli("render", str(scene), "-o", str(out / "keep.exr"), *size, *extra, cwd=tmp_path)
     assert_clean_error(result, seconds, words + (["scene.xml"] if text is not None else []))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before

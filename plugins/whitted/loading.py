@@ -40,7 +40,13 @@ def read_defaults(path: str | Path) -> dict[str, str]:
         raise WhittedError(f"{path}: <scene> has no version attribute (use version=\"{SCENE_VERSION}\")")
     if not re.fullmatch(r"[23]\.\d+\.\d+", version):
         raise WhittedError(f"{path}: scene version '{version}' is not supported (use {SCENE_VERSION})")
-    return {node.get("name"): node.get("value") for node in root.findall("default")}
+    defaults = {}
+    for node in root.findall("default"):
+        name, value = node.get("name"), node.get("value")
+        if not name or value is None:
+            raise WhittedError(f"{path}: <default name=\"{name}\"> needs both a name and a value")
+        defaults[name] = value
+    return defaults
 
 
 # Parameters that must be positive / at least 1 / within [0, 1] wherever they appear as numbers.
@@ -50,6 +56,7 @@ UNIT_RANGE = {"transmittance", "reflectivity", "specular_transmittance"}
 NON_NEGATIVE_COLOURS = {"intensity", "diffuse_reflectance", "reflectance", "specular_reflectance",
                         "ambient", "background", "color0", "color1"}
 VALUE_TAGS = {"float", "integer", "rgb", "point", "vector"}
+INT32_MAX = 2 ** 31 - 1
 
 
 def _describe(node, parent) -> str:
@@ -121,6 +128,8 @@ def check_values(path: str | Path, values: dict[str, str]) -> None:
             raise WhittedError(f"{where}: must be finite, got {numbers}")
         if node.tag == "integer" and any(number != int(number) for number in numbers):
             raise WhittedError(f"{where}: must be an integer, got {numbers}")
+        if node.tag == "integer" and any(abs(number) > INT32_MAX for number in numbers):
+            raise WhittedError(f"{where}: {numbers[0]:.0f} does not fit in a 32-bit integer")
         if name in POSITIVE and any(number <= 0 for number in numbers):
             raise WhittedError(f"{where}: must be > 0, got {numbers}")
         if name in AT_LEAST_ONE and any(number < 1 for number in numbers):

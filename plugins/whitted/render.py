@@ -114,6 +114,9 @@ def render_mitsuba(scene_path, overrides: dict, variant: str | None = None,
 
     sensor = scene.sensors()[0]
     size = sensor.film().crop_size()
+    if int(size[0]) * int(size[1]) > MAX_PIXELS:
+        raise WhittedError(f"{scene_path}: {size[0]}x{size[1]} pixels is more than the {MAX_PIXELS} "
+                           f"this renderer allows")
     samples = int(size[0]) * int(size[1]) * int(sensor.sampler().sample_count())
     if samples > MAX_SAMPLES:
         raise WhittedError(f"{scene_path}: {size[0]}x{size[1]} pixels x {sensor.sampler().sample_count()} "

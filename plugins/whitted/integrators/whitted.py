@@ -9,7 +9,7 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - Default
  * - max_depth
    - integer
-   - Surface interactions along any branch, the camera ray's first hit counting 1 (>= 1):
+   - Surface interactions along any branch, the camera ray's first hit counting 1 (1 to 32):
      1 shades the first hit only, 2 adds one bounce of mirror / refraction / pass-through, ...
    - 6
  * - ambient
@@ -87,6 +87,7 @@ from ..bsdfs.response import WhittedResponse, response_of, shadow_filter_of
 from ..effects import effects_of
 
 RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
+MAX_DEPTH = 32  # pending branches are bits of one UInt32 mask, one per depth
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
 SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
@@ -142,7 +143,8 @@ def define():
 
         def __init__(self, props):
             super().__init__(props)
-            self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1))
+            self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1,
+                                               maximum=MAX_DEPTH))
             if "max_depth" in props and props.get("max_depth") != self.max_depth:
                 params.fail("whitted", "max_depth", "must be an integer")
             self.ambient = params.colour(props, "whitted", "ambient", 0.2)
