@@ -103,6 +103,8 @@ SCENE_CASES = [
     ("film_too_large", mutate(mutate(STAGE, '<integer name="width" value="$width"/>', '<integer name="width" value="100000"/>'),
                               '<integer name="height" value="$height"/>', '<integer name="height" value="100000"/>'),
      [], {}, ["100000x100000", "more than"]),
+    ("no_integrator", STAGE[: STAGE.index("<integrator")] + STAGE[STAGE.index("</integrator>") + len("</integrator>"):],
+     [], {}, ["no <integrator>"]),
     ("max_depth_not_integer", mutate(STAGE, '<default name="max_depth" value="6"/>',
                                      '<default name="max_depth" value="2.5"/>'), [], {}, ["max_depth"]),
     ("transmittance_above_one", with_material(

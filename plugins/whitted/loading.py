@@ -184,6 +184,8 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None):
         message = mitsuba_message(exc)
         raise WhittedError(message if str(path) in message else f"{path}: {message}") from None
     integrator = scene.integrator()
+    if integrator is None:
+        raise WhittedError(f"{path}: the scene has no <integrator>: add <integrator type=\"whitted\"/>")
     if hasattr(integrator, "prepare"):
         try:
             effects = integrator.prepare(scene)
