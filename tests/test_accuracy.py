@@ -73,7 +73,9 @@ def test_second_level_at_zero_is_uniform_2n_and_above_every_difference_is_off(ll
 
     one_level = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE)
     off = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE, recurse=float("inf"))
-    assert off.split == 0 and np.array_equal(off.image, one_level.image)
+    # The same rays; their mean is summed on the device without a second level and in numpy with
+    # one (float32 rounding, measured <= 6e-8).
+    assert off.split == 0 and np.abs(off.image - one_level.image).max() < 1e-6
     # Every sub-cell split into 2 x 2: the 2n x 2n sub-cell centres, i.e. uniform 4 x 4.
     uniform, _ = render(BRIEF, width=SIZE, height=SIZE, spp=16)
     everywhere = render_adaptive(loaded(), 0.0, 2, SIZE, SIZE, recurse=0.0)

@@ -16,8 +16,10 @@ pixel (uniform n x n); a T above every difference (1 or more) refines none (one 
 3. optionally (``recurse=T2``) once more inside refined pixels: a sub-cell whose ray differs from
    a neighbouring sub-cell's (same pixel) by more than T2 gets the mean of 2 x 2 rays at the
    centres of its quarters instead. Edges crossing a pixel get 2n x 2n density where they run,
-   flat parts of the pixel keep n x n. Measured on scenes/brief.xml at 1024x1024: T = 0.03 with
-   T2 = 0.3 beats uniform 4 x 4's FLIP error in about 40 % of its rays.
+   flat parts of the pixel keep n x n. Measured on scenes/brief.xml at 1024x1024, 4 x 4: one
+   level at T = 0.03 comes within 10 % of uniform 4 x 4's FLIP error in 47 % of its time; with
+   T2 = 0.3 it beats it (0.0041 against 0.0044) in 69 %. What neither level can see: a pixel
+   whose one ray matches its neighbours while its area does not (a far, aliased checker).
 
 Every pass casts its rays through the same code: the sensor's `sample_ray` at the film positions
 (computed inside the kernel), the scene's integrator's ``sample``, and the mean of each pixel's
@@ -34,7 +36,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import WhittedError
-from .images import linear_to_srgb
 
 CHUNK = 1 << 22  # rays per kernel launch: ~4 M lanes bound the memory of the outputs
 
@@ -66,10 +67,14 @@ def film_positions(xs, ys, kx, ky, m: int, width: int, height: int):
 
 
 def _trace_units(scene, xs, ys, kx, ky, m: int, g: int, width: int, height: int, *,
-                 seed: int, samples: bool) -> np.ndarray:
+                 seed: int, samples: bool = False, recurse: float | None = None):
     """Trace g x g rays in each unit k: the sub-cells (kx[k] + a, ky[k] + b), a, b < g, of an
-    m x m grid in pixel (xs[k], ys[k]). Returns the mean radiance per unit (K, 3), or with
-    ``samples`` every ray's (K, g, g, 3) [unit, b, a]."""
+    m x m grid in pixel (xs[k], ys[k]).
+
+    Returns (the mean radiance per unit (K, 3) -- or with ``samples`` every ray's (K, g, g, 3)
+    [unit, b, a] --, sub-cells split). ``recurse`` (llvm / cuda, whole pixels g = m): the second
+    level of adaptive supersampling on the device, as `split_cells` + `render_split_cells` do it.
+    """
     import drjit as dr
     import mitsuba as mi
 
@@ -77,11 +82,29 @@ def _trace_units(scene, xs, ys, kx, ky, m: int, g: int, width: int, height: int,
     integrator = scene.integrator()
     sampler = sensor.sampler().fork()
     per_unit = g * g
-    out = np.zeros((len(xs), g, g, 3) if samples else (len(xs), 3))
-    step = max(1, CHUNK // per_unit)
-    inv_m = float(np.float32(1) / np.float32(m))  # float32 values, exact as Python floats
-    inv_w = float(np.float32(1) / np.float32(width))
-    inv_h = float(np.float32(1) / np.float32(height))
+    out = np.zeros((len(xs), g, g, 3), dtype=np.float32) if samples else np.zeros((len(xs), 3))
+    step = max(1, CHUNK // (per_unit if recurse is None else 4 * per_unit))
+    split_total = 0
+
+    def trace(x, y, sub_x, sub_y, grid, first):
+        """Radiance (three evaluated full-width Floats) of the rays at the sub-cell centres
+        (sub_x, sub_y) of a grid x grid division of pixels (x, y)."""
+        # Opaque constants: one kernel serves every grid, size and chunk (no recompiling).
+        scale_m = dr.opaque(mi.Float, float(np.float32(1) / np.float32(grid)))
+        scale_w = dr.opaque(mi.Float, float(np.float32(1) / np.float32(width)))
+        scale_h = dr.opaque(mi.Float, float(np.float32(1) / np.float32(height)))
+        fx = (mi.Float(x) + (mi.Float(sub_x) + 0.5) * scale_m) * scale_w  # Mitsuba's float32 sums
+        fy = (mi.Float(y) + (mi.Float(sub_y) + 0.5) * scale_m) * scale_h
+        count = dr.width(fx)
+        sampler.seed(first, count)  # unused by `whitted`; stock integrators draw from it
+        rays, weight = sensor.sample_ray(mi.Float(sensor.shutter_open()), mi.Float(0.0),
+                                         mi.Point2f(fx, fy), mi.Point2f(0.5))
+        radiance, _, _ = integrator.sample(scene, sampler, rays, None, mi.Bool(True))
+        radiance = mi.Color3f(radiance) * mi.Color3f(weight)
+        channels = [radiance[c] + dr.zeros(mi.Float, count) for c in range(3)]  # full width
+        dr.eval(channels)  # one tracing kernel for the three channels, before any reduction
+        return channels
+
     for start in range(0, len(xs), step):
         stop = min(len(xs), start + step)
         count = (stop - start) * per_unit
@@ -99,33 +122,65 @@ def _trace_units(scene, xs, ys, kx, ky, m: int, g: int, width: int, height: int,
                         rays_out[unit - start, b, a] = np.array(mi.Color3f(radiance) * mi.Color3f(weight))
             out[start:stop] = rays_out if samples else rays_out.mean(axis=(1, 2))
             continue
-        # Opaque constants: one kernel serves every grid, size and chunk (no recompiling).
         group, side = dr.opaque(mi.UInt32, per_unit), dr.opaque(mi.UInt32, g)
-        scale_m = dr.opaque(mi.Float, inv_m)
-        scale_w, scale_h = dr.opaque(mi.Float, inv_w), dr.opaque(mi.Float, inv_h)
         lane = dr.arange(mi.UInt32, count)
         unit, within = lane // group, lane % group
+
         def pick(values):
             return dr.gather(mi.UInt32, mi.UInt32(np.ascontiguousarray(values[start:stop], dtype=np.uint32)), unit)
+
         x, y = pick(xs), pick(ys)
         sub_x, sub_y = pick(kx) + within % side, pick(ky) + within // side
-        fx = (mi.Float(x) + (mi.Float(sub_x) + 0.5) * scale_m) * scale_w
-        fy = (mi.Float(y) + (mi.Float(sub_y) + 0.5) * scale_m) * scale_h
-        sampler.seed(seed + start * per_unit, count)  # unused by `whitted`; stock integrators draw from it
-        rays, weight = sensor.sample_ray(mi.Float(sensor.shutter_open()), mi.Float(0.0),
-                                         mi.Point2f(fx, fy), mi.Point2f(0.5))
-        radiance, _, _ = integrator.sample(scene, sampler, rays, None, mi.Bool(True))
-        radiance = mi.Color3f(radiance) * mi.Color3f(weight)
-        channels = [radiance[c] + dr.zeros(mi.Float, count) for c in range(3)]  # full width
-        dr.eval(channels)  # one tracing kernel for the three channels, before any reduction
+        channels = trace(x, y, sub_x, sub_y, m, seed + start * per_unit)
+        if recurse is not None:
+            split = _differs_from_a_neighbour(channels, within % side, within // side, side, recurse)
+            chosen = dr.compress(split)  # the lanes (sub-cells) to split, in order
+            split_count = dr.width(chosen)
+            split_total += split_count
+            if split_count:
+                quarter = dr.arange(mi.UInt32, 4 * split_count)
+                parent = dr.gather(mi.UInt32, chosen, quarter // 4)
+                quarter = quarter % 4
+                quarters = trace(dr.gather(mi.UInt32, x, parent), dr.gather(mi.UInt32, y, parent),
+                                 2 * dr.gather(mi.UInt32, sub_x, parent) + quarter % 2,
+                                 2 * dr.gather(mi.UInt32, sub_y, parent) + quarter // 2, 2 * m,
+                                 seed + len(xs) * per_unit + 4 * split_total)
+                for c in range(3):  # each split sub-cell: the mean of its four quarters
+                    dr.scatter(channels[c], dr.block_sum(quarters[c], 4) * 0.25, chosen)
+                dr.eval(channels)
         if samples:
-            values = np.stack([np.array(c, dtype=np.float64) for c in channels], axis=-1)
+            values = np.stack([np.array(c) for c in channels], axis=-1)  # float32, as traced
             out[start:stop] = values.reshape(stop - start, g, g, 3)
         else:
             sums = [dr.block_sum(c, per_unit) for c in channels]
             dr.eval(sums)
             out[start:stop] = np.stack([np.array(c, dtype=np.float64) for c in sums], axis=-1) / per_unit
-    return out
+    return out, split_total
+
+
+def _differs_from_a_neighbour(channels, i, j, side, threshold: float):
+    """Per lane of a pixel's g x g sub-cells (i, j): does its sRGB colour differ from a
+    4-neighbour's in the same pixel by more than threshold? (`split_cells` on the device.)"""
+    import drjit as dr
+    import mitsuba as mi
+
+    count = dr.width(channels[0])
+    if threshold <= 0:
+        return dr.full(mi.Bool, True, count)
+    encoded = []
+    for c in channels:
+        c = dr.clip(c, 0.0, 1.0)
+        encoded.append(dr.select(c <= 0.0031308, 12.92 * c, 1.055 * dr.power(c, 1 / 2.4) - 0.055))
+    dr.eval(encoded)
+    lane = dr.arange(mi.UInt32, count)
+    split = dr.full(mi.Bool, False, count)
+    for has, other in ((i > 0, lane - 1), (i + 1 < side, lane + 1),
+                       (j > 0, lane - side), (j + 1 < side, lane + side)):
+        difference = mi.Float(0.0)
+        for e in encoded:
+            difference = dr.maximum(difference, dr.abs(e - dr.gather(mi.Float, e, other, has)))
+        split |= has & (difference > threshold)
+    return split
 
 
 def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, height: int,
@@ -137,7 +192,21 @@ def render_pixels(scene, xs: np.ndarray, ys: np.ndarray, n: int, width: int, hei
     The integrator's ray counters keep counting: call its ``prepare`` once before a render.
     """
     zeros = np.zeros(len(xs), dtype=np.uint32)
-    return _trace_units(scene, xs, ys, zeros, zeros, n, n, width, height, seed=seed, samples=samples)
+    return _trace_units(scene, xs, ys, zeros, zeros, n, n, width, height, seed=seed, samples=samples)[0]
+
+
+def seen(linear: np.ndarray) -> np.ndarray:
+    """sRGB-encoded values clamped to [0, 1], float32 (what a viewer sees; NaN stays NaN and so
+    never counts as a difference)."""
+    c = np.clip(np.asarray(linear, dtype=np.float32), np.float32(0), np.float32(1))
+    return np.where(c <= np.float32(0.0031308), np.float32(12.92) * c,
+                    np.float32(1.055) * c ** np.float32(1 / 2.4) - np.float32(0.055))
+
+
+def differs(a: np.ndarray, b: np.ndarray, threshold: float) -> np.ndarray:
+    """Where the largest channel difference of two arrays of sRGB colours exceeds threshold."""
+    d = np.abs(a - b)
+    return np.maximum(np.maximum(d[..., 0], d[..., 1]), d[..., 2]) > threshold
 
 
 def split_cells(cells: np.ndarray, threshold: float) -> np.ndarray:
@@ -145,12 +214,12 @@ def split_cells(cells: np.ndarray, threshold: float) -> np.ndarray:
     more than ``threshold`` (the same test as `refine_mask`, one level down; 0 splits all)."""
     if threshold <= 0:
         return np.ones(cells.shape[:3], dtype=bool)
-    seen = linear_to_srgb(np.clip(np.nan_to_num(cells, nan=0.0), 0.0, 1.0))
+    colours = seen(cells)
     split = np.zeros(cells.shape[:3], dtype=bool)
-    across = np.abs(seen[:, :, 1:] - seen[:, :, :-1]).max(axis=-1) > threshold
+    across = differs(colours[:, :, 1:], colours[:, :, :-1], threshold)
     split[:, :, 1:] |= across
     split[:, :, :-1] |= across
-    down = np.abs(seen[:, 1:] - seen[:, :-1]).max(axis=-1) > threshold
+    down = differs(colours[:, 1:], colours[:, :-1], threshold)
     split[:, 1:] |= down
     split[:, :-1] |= down
     return split
@@ -164,8 +233,8 @@ def render_split_cells(scene, xs, ys, cells: np.ndarray, split: np.ndarray, widt
     if len(k) == 0:
         return cells
     n = cells.shape[1]
-    quarters = _trace_units(scene, xs[k], ys[k], 2 * col, 2 * row, 2 * n, 2, width, height,
-                            seed=seed, samples=False)
+    quarters, _ = _trace_units(scene, xs[k], ys[k], 2 * col, 2 * row, 2 * n, 2, width, height,
+                               seed=seed)
     cells = cells.copy()
     cells[k, row, col] = quarters
     return cells
@@ -183,12 +252,12 @@ def refine_mask(image: np.ndarray, threshold: float) -> np.ndarray:
     """(H, W) bool: pixels whose sRGB colour differs from a 4-neighbour's by more than threshold."""
     if threshold <= 0:
         return np.ones(image.shape[:2], dtype=bool)
-    seen = linear_to_srgb(np.clip(np.nan_to_num(image, nan=0.0), 0.0, 1.0))
+    colours = seen(image)
     mask = np.zeros(image.shape[:2], dtype=bool)
-    across = np.abs(seen[:, 1:] - seen[:, :-1]).max(axis=-1) > threshold
+    across = differs(colours[:, 1:], colours[:, :-1], threshold)
     mask[:, 1:] |= across
     mask[:, :-1] |= across
-    down = np.abs(seen[1:] - seen[:-1]).max(axis=-1) > threshold
+    down = differs(colours[1:], colours[:-1], threshold)
     mask[1:] |= down
     mask[:-1] |= down
     return mask
@@ -215,13 +284,19 @@ def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
     refined, split_count = int(mask.sum()), 0
     if refined and n > 1:
         ry, rx = np.nonzero(mask)
-        cells = render_pixels(scene, rx, ry, n, width, height, seed=width * height, samples=True)
-        if recurse is not None:
+        if recurse is None:
+            image[ry, rx] = render_pixels(scene, rx, ry, n, width, height, seed=width * height)
+        elif _jit():  # the second level on the device, pixel by pixel in the same kernels
+            zeros = np.zeros(len(rx), dtype=np.uint32)
+            image[ry, rx], split_count = _trace_units(scene, rx, ry, zeros, zeros, n, n, width, height,
+                                                      seed=width * height, recurse=recurse)
+        else:  # scalar: every ray's value to numpy, then the split sub-cells
+            cells = render_pixels(scene, rx, ry, n, width, height, seed=width * height, samples=True)
             split = split_cells(cells, recurse)
             split_count = int(split.sum())
             cells = render_split_cells(scene, rx, ry, cells, split, width, height,
                                        seed=width * height * (1 + n * n))
-        image[ry, rx] = cells.mean(axis=(1, 2))
+            image[ry, rx] = cells.mean(axis=(1, 2), dtype=np.float64)
     return AdaptiveResult(image.astype(np.float32), refined, width * height, n, threshold,
                           recurse, split_count)
 
@@ -234,6 +309,13 @@ def _prepare(scene, n: int) -> None:
                            f"{type(integrator).__name__}")
     if hasattr(integrator, "prepare"):
         integrator.prepare(scene, 0, n * n)
+
+
+def _jit() -> bool:
+    import drjit as dr
+    import mitsuba as mi
+
+    return dr.is_jit_v(mi.Float)
 
 
 def _sampling_integrator():
