@@ -87,6 +87,23 @@ def test_second_level_at_zero_is_uniform_2n_and_above_every_difference_is_off(ll
     assert np.abs(some.image - uniform).mean() < np.abs(one_level.image - uniform).mean()
 
 
+def test_second_level_on_the_device_matches_the_scalar_numpy_path():
+    """llvm splits sub-cells in Dr.Jit, scalar_rgb in numpy: the same rule, the same image."""
+    import whitted
+    from whitted.loading import load_scene
+    from whitted.supersampling import render_adaptive
+
+    side = 12
+    results = {}
+    for variant in ("scalar_rgb", "llvm_ad_rgb"):
+        whitted.register(variant)
+        scene = load_scene(BRIEF, {"width": side, "height": side})
+        results[variant] = render_adaptive(scene, 0.05, 2, side, side, recurse=0.1)
+    scalar, llvm = results["scalar_rgb"], results["llvm_ad_rgb"]
+    assert 0 < llvm.split and (scalar.refined, scalar.split) == (llvm.refined, llvm.split)
+    assert np.abs(scalar.image - llvm.image).max() < 1e-4  # the variants' float32 rounding
+
+
 def test_refine_mask_marks_both_sides_of_an_edge():
     from whitted.supersampling import refine_mask
 
