@@ -188,8 +188,7 @@ def output_paths(path: str | os.PathLike) -> tuple[Path, Path]:
     if not folder.is_dir():
         raise WhittedError(f"{path}: output folder '{folder}' does not exist")
     try:  # a real probe: permission bits alone say nothing for root or read-only file systems
-        with tempfile.TemporaryFile(dir=folder):
-            pass
+        tempfile.TemporaryFile(dir=folder).close()
     except OSError:
         raise WhittedError(f"{path}: output folder '{folder}' is not writable") from None
     return path.with_suffix(".exr"), path.with_suffix(".png")

@@ -355,7 +355,7 @@ def define():
             return []
 
         def traverse(self, callback):
-            pass
+            """Nothing to expose: the Whitted parameters are not differentiable scene data."""
 
         def to_string(self):
             return (f"Whitted[max_depth={self.max_depth}, ambient={list(self.ambient)}, "

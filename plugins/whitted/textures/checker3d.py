@@ -85,7 +85,7 @@ def define():
             return True
 
         def traverse(self, callback):
-            pass
+            """Nothing to expose: the colours and cell size are fixed at load."""
 
         def to_string(self):
             return (f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
