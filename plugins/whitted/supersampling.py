@@ -17,7 +17,7 @@ pixel (uniform n x n); a T above every difference (1 or more) refines none (one 
    a neighbouring sub-cell's (same pixel) by more than T2 gets the mean of 2 x 2 rays at the
    centres of its quarters instead. Edges crossing a pixel get 2n x 2n density where they run,
    flat parts of the pixel keep n x n. Measured on scenes/brief.xml at 1024x1024, 4 x 4: one
-   level at T = 0.03 comes within 10 % of uniform 4 x 4's FLIP error in 47 % of its time; with
+   level at T = 0.03 comes within 10 % of uniform 4 x 4's FLIP error in 52 % of its time; with
    T2 = 0.3 it beats it (0.0041 against 0.0044) in 69 %. What neither level can see: a pixel
    whose one ray matches its neighbours while its area does not (a far, aliased checker).
 
