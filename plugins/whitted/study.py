@@ -17,7 +17,8 @@ truth           n = 16 (16 x 16 rays per pixel at the sub-cell centres), max_dep
 ==============  =================================================================================
 
 Each run: ``time_s`` is the median wall time of K warm renders (the first render, which compiles
-the kernels, is timed apart: its compile time is ``compile_s``), ``rays`` the rays cast by kind,
+the kernels, is timed apart: its compile time is ``compile_s``, near 0 when Dr.Jit's kernel cache
+on disk already holds them from an earlier study), ``rays`` the rays cast by kind,
 and its error against the truth: FLIP mean, CIEDE2000 mean and 99th percentile, RMSE (the metrics
 of `whitted.compare`). All runs cast their camera rays through `whitted.supersampling`, whatever
 sampler the scene names, so that "n x n" means the same sub-cell centres everywhere; the study's
@@ -102,12 +103,13 @@ class Renderer:
 
     def __init__(self, scene):
         import drjit as dr
+        import mitsuba as mi
 
         self.scene = scene
         self.integrator = scene.integrator()
         if not hasattr(self.integrator, "prepare"):
             raise WhittedError("the study needs the scene's integrator to be 'whitted'")
-        self.jit = dr.is_jit_v(_mi().Float)
+        self.jit = dr.is_jit_v(mi.Float)
 
     def render(self, setting: Setting):
         """(image, seconds, compile seconds, rays, refined pixels) of one render."""
@@ -153,12 +155,6 @@ def error_metrics(truth: np.ndarray, image: np.ndarray) -> dict:
     metrics = compare_images(truth, image)
     return {"flip": metrics["flip_mean"], "de2000_mean": metrics["de2000_mean"],
             "de2000_p99": metrics["de2000_p99"], "rmse": metrics["rmse"]}
-
-
-def _mi():
-    import mitsuba as mi
-
-    return mi
 
 
 # ---- The sweep ---------------------------------------------------------------------------------
@@ -257,15 +253,15 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
 
     if repeat < 1:
         raise WhittedError(f"--repeat {repeat}: must be at least 1")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    output_paths(out / "study.exr")  # the folder is writable: fail now, not after the sweep
     chosen = whitted.register(variant)
     scene = load_scene(scene_path)
     renderer = Renderer(scene)
     sensor = scene.sensors()[0]
     film = tuple(int(v) for v in sensor.film().crop_size())
     width, height = study_size(film, size)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    output_paths(out / "study.exr")  # the folder is writable: fail now, not after the sweep
     base = Setting(max(1, math.isqrt(int(sensor.sampler().sample_count()))),
                    renderer.integrator.max_depth, renderer.integrator.min_weight, width, height)
     plan = settings_of(base)
