@@ -187,15 +187,11 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
         raise WhittedError("give --spp or --aa, not both")
     if aa is not None and aa < 1:
         raise WhittedError(f"--aa {aa}: must be at least 1 (n x n rays per pixel)")
-    if adaptive is not None:
-        if not (isinstance(adaptive, (int, float)) and adaptive >= 0):
-            raise WhittedError(f"--adaptive {adaptive}: the threshold must be a number >= 0")
+    if adaptive is not None:  # its thresholds are checked by `render_adaptive`
         if spp is not None:
             raise WhittedError("--adaptive takes --aa N (the n x n of refined pixels), not --spp")
         if engine != "mitsuba":
             raise WhittedError("--adaptive applies to the mitsuba engine only")
-        if recurse is not None and not (isinstance(recurse, (int, float)) and recurse >= 0):
-            raise WhittedError(f"--recurse {recurse}: the threshold must be a number >= 0")
     elif recurse is not None:
         raise WhittedError("--recurse is the second level of --adaptive: give --adaptive T too")
     elif aa is not None:
