@@ -42,9 +42,7 @@ def _shape_name(shape) -> str:
 
 def _twosided_nested_is_ours(bsdf) -> bool:
     """A `twosided` around one of our Python BSDFs hides it from the Whitted response."""
-    keys = mi.traverse(bsdf).keys()
-    ours = ("exponent", "transmittance", "specular_reflectance_phong")
-    return any(key.split(".")[-1] in ours for key in keys)
+    return any(is_ours(node) for node in mi.traverse(bsdf).hierarchy if node is not bsdf)
 
 
 def bsdf_effects(bsdf, shape) -> set[str]:

@@ -49,3 +49,13 @@ def plugin_class(name: str) -> type:
     import mitsuba as mi
 
     return _classes[mi.variant()][name]
+
+
+def is_plugin(obj, *names: str) -> bool:
+    """Whether ``obj`` is an instance of one of our plugins ``names`` (all of them when none are
+    given), for the active variant: "is it ours?" asked by type, never by a method's name."""
+    import mitsuba as mi
+
+    classes = _classes.get(mi.variant(), {})
+    wanted = tuple(cls for name, cls in classes.items() if not names or name in names)
+    return bool(wanted) and isinstance(obj, wanted)

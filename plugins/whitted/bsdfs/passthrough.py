@@ -28,8 +28,15 @@ the nested material's (1 - T) share). With the integrator's ``shadow_mode`` "tin
 crossing the surface keeps T, so the object casts a dimmer shadow tinted by T; with "opaque" it
 blocks the light as a solid object does (the brief's behaviour).
 
-Under Mitsuba's stock integrators it acts like a coloured ``mask``: a null lobe (straight on) of
-weight T and the nested BSDF of weight 1 - T.
+Under Mitsuba's other integrators (``path``, ``direct``, ``volpath``, ``prb``, ...) it is a
+coloured ``mask``: the nested BSDF weighted by 1 - T, plus a null lobe of weight T (the light goes
+on straight, unbent, as through no surface at all). Sampling takes the null lobe with probability
+mean(T) and the nested BSDF otherwise; its components are the nested BSDF's, then the null lobe
+last (as Mitsuba's ``mask`` numbers them). ``eval_null_transmission`` is T, so ``volpath`` and
+any integrator that walks its shadow rays through null surfaces sees the object as see-through
+and tinted; ``path`` and ``direct`` test shadow rays for any hit, so there it casts a full shadow
+(as ``mask`` does). ``transmittance`` is exposed to ``mi.traverse`` (e.g. ``transmittance.value``),
+and so is the nested BSDF's every parameter (``nested.*``).
 
 .. code-block:: xml
 
@@ -44,7 +51,7 @@ weight T and the nested BSDF of weight 1 - T.
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from .. import params, registry
 from .response import response_of
 
 
@@ -60,20 +67,25 @@ def define():
                 params.fail("passthrough", "bsdf", "takes at most one nested bsdf")
             self.nested = nested[0] if nested else mi.load_dict(
                 {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
-            if not (type(self.nested).__name__ == "Phong" or self.nested.class_name() == "SmoothDiffuse"):
+            if not (registry.is_plugin(self.nested, "phong") or self.nested.class_name() == "SmoothDiffuse"):
                 params.fail("passthrough", "bsdf", "must be a phong or a diffuse (the surface's own look)")
             params.reject_unknown(props, "passthrough")
-            self.m_components = [mi.BSDFFlags.Null | mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide]
-            self.m_components += list(self.nested.m_components) if hasattr(self.nested, "m_components") \
-                else [self.nested.flags(i) for i in range(self.nested.component_count())]
-            flags = 0
-            for component in self.m_components:
-                flags |= int(component)
-            self.m_flags = flags
+            self._read_lobes()
+
+        def _read_lobes(self):
+            """The components: the nested BSDF's, then the null lobe (straight on) last."""
+            nested = [self.nested.flags(i) for i in range(self.nested.component_count())]
+            self.null_index = len(nested)
+            null = mi.BSDFFlags.Null | mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
+            self.m_components = nested + [null]
+            self.m_flags = int(self.nested.flags()) | int(null)
+
+        def parameters_changed(self, keys=[]):
+            self._read_lobes()  # the nested BSDF's lobes may have changed
 
         # ---- What the scene inspection asks ----
         def whitted_effects(self):
-            nested = self.nested.whitted_effects() if hasattr(self.nested, "whitted_effects") \
+            nested = self.nested.whitted_effects() if registry.is_plugin(self.nested, "phong") \
                 else {"local"}
             effects = {"passthrough", "shadow_filter"} | nested
             if self.transmittance.is_spatially_varying():
@@ -97,45 +109,59 @@ def define():
             return self.transmittance.eval(si, active)
 
         # ---- Stock integrators: a coloured mask over the nested BSDF ----
-        def _null_probability(self, si, active):
-            return dr.clip(dr.mean(self.transmittance.eval(si, active)), 0.0, 1.0)
+        def _choices(self, ctx, si, active):
+            """(T, probability of the null lobe, whether the nested BSDF may be sampled)."""
+            transmittance = self.transmittance.eval(si, active)
+            null_enabled = ctx.is_enabled(mi.BSDFFlags.Null, self.null_index)
+            nested_enabled = ctx.component == 0xFFFFFFFF or ctx.component < self.null_index
+            if null_enabled and nested_enabled:
+                p_null = dr.clip(dr.mean(transmittance), 0.0, 1.0)
+            else:
+                p_null = mi.Float(1.0 if null_enabled else 0.0)
+            return transmittance, p_null, nested_enabled
 
         def sample(self, ctx, si, sample1, sample2, active=True):
-            transmittance = self.transmittance.eval(si, active)
-            p_null = self._null_probability(si, active)
-            null_enabled = ctx.is_enabled(mi.BSDFFlags.Null, 0)
-            p_null = dr.select(null_enabled, p_null, 0.0)
-            choose_null = active & (sample1 < p_null)
-            rescaled = dr.select(p_null < 1.0, (sample1 - p_null) / dr.maximum(1.0 - p_null, 1e-8), 0.5)
-            nested_ctx = mi.BSDFContext(ctx)
-            nested_ctx.component = ctx.component - 1 if ctx.component != 0xFFFFFFFF else ctx.component
-            bs, weight = self.nested.sample(nested_ctx, si, rescaled, sample2, active & ~choose_null)
-            weight = weight * (1.0 - transmittance) / dr.maximum(1.0 - p_null, 1e-8)
-            bs.pdf = bs.pdf * (1.0 - p_null)
-            bs.sampled_component = bs.sampled_component + 1
+            transmittance, p_null, nested_enabled = self._choices(ctx, si, active)
+            choose_null = sample1 < p_null
+            p_nested = 1.0 - p_null
+            bs, weight = dr.zeros(mi.BSDFSample3f), mi.Color3f(0.0)
+            if nested_enabled:
+                rescaled = dr.clip((sample1 - p_null) / dr.maximum(p_nested, 1e-30), 0.0,
+                                   dr.one_minus_epsilon(mi.Float))
+                bs, weight = self.nested.sample(ctx, si, rescaled, sample2, active & (sample1 >= p_null))
+                weight = weight * (1.0 - transmittance) / dr.maximum(p_nested, 1e-30)
+                bs.pdf = bs.pdf * p_nested
             bs.wo = dr.select(choose_null, -si.wi, bs.wo)
             bs.pdf = dr.select(choose_null, p_null, bs.pdf)
             bs.eta = dr.select(choose_null, 1.0, bs.eta)
             bs.sampled_type = dr.select(choose_null, mi.UInt32(+mi.BSDFFlags.Null), bs.sampled_type)
-            bs.sampled_component = dr.select(choose_null, mi.UInt32(0), bs.sampled_component)
-            weight = dr.select(choose_null, transmittance / dr.maximum(p_null, 1e-8), weight)
-            return bs, weight
+            bs.sampled_component = dr.select(choose_null, mi.UInt32(self.null_index),
+                                             bs.sampled_component)
+            weight = dr.select(choose_null, transmittance / dr.maximum(p_null, 1e-30), weight)
+            return bs, dr.select(active & (bs.pdf > 0), weight, 0.0)
 
         def eval(self, ctx, si, wo, active=True):
             return (1.0 - self.transmittance.eval(si, active)) * self.nested.eval(ctx, si, wo, active)
 
         def pdf(self, ctx, si, wo, active=True):
-            return (1.0 - self._null_probability(si, active)) * self.nested.pdf(ctx, si, wo, active)
+            _, p_null, nested_enabled = self._choices(ctx, si, active)
+            if not nested_enabled:
+                return mi.Float(0.0)
+            return (1.0 - p_null) * self.nested.pdf(ctx, si, wo, active)
 
         def eval_pdf(self, ctx, si, wo, active=True):
             return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
 
         def eval_null_transmission(self, si, active=True):
-            return self.transmittance.eval(si, active)
+            transmittance = self.transmittance.eval(si, active)
+            return transmittance + (1.0 - transmittance) * self.nested.eval_null_transmission(si, active)
+
+        def eval_diffuse_reflectance(self, si, active=True):
+            return self.nested.eval_diffuse_reflectance(si, active)
 
         def traverse(self, callback):
             callback.put("transmittance", self.transmittance, mi.ParamFlags.Differentiable)
-            callback.put("nested", self.nested, mi.ParamFlags.NonDifferentiable)
+            callback.put("nested", self.nested, mi.ParamFlags.Differentiable)
 
         def to_string(self):
             return f"Passthrough[transmittance={self.transmittance}, nested={self.nested}]"

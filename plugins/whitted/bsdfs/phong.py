@@ -17,17 +17,21 @@ Phong material with mirror reflectivity (:monosp:`phong`)
    - 1.0
  * - exponent
    - float
-   - Phong exponent (> 0): larger is a smaller, sharper highlight.
+   - Phong exponent e (> 0): larger is a smaller, sharper highlight.
    - 50
  * - reflectivity
    - rgb
-   - Weight of the perfect-mirror branch, each channel in [0, 1] (0: not a mirror).
+   - Weight of the perfect-mirror lobe, each channel in [0, 1] (0: not a mirror).
    - 0
 
-Under the ``whitted`` integrator, the light leaving a hit point toward the viewer is::
+Every parameter is exposed to ``mi.traverse`` (``diffuse_reflectance`` through its texture, e.g.
+``diffuse_reflectance.value``); ``params.update()`` re-reads which lobes are present.
+
+**Under the** ``whitted`` **integrator** (the brief's model), the light leaving a hit point toward
+the viewer is::
 
     ambient * kd
-      + sum over point lights:  S * E * (kd * max(0, n.l) + ks * max(0, r.v)^exponent)
+      + sum over point lights:  S * E * (kd * max(0, n.l) + ks * max(0, r.v)^e)
       + reflectivity * (radiance traced along the mirror direction)
 
 with n the unit normal turned toward the viewer (both sides of a surface are shaded), l the unit
@@ -35,9 +39,31 @@ direction to the light, v the direction to the viewer, r = 2 (n.l) n - l, E the 
 (see the integrator's ``falloff``) and S its shadow transmittance. The highlight is 0 where
 n.l <= 0. Nothing is normalised for energy: the terms add, as in the brief and in Whitted's paper.
 
-Under Mitsuba's stock integrators (``path``, ``direct``) it is a two-sided Lambertian BSDF with
-albedo kd, so a scene can be compared with a physically based render; the highlight and the
-mirror branch are Whitted-only.
+**Under Mitsuba's other integrators** (``path``, ``direct``, ``volpath``, ``prb``, ...) it is a
+physically based, two-sided BSDF with three lobes, the normalised modified Phong model of
+Lafortune and Willems (1994)::
+
+    f(wi, wo) = kd / pi  +  ks * (e + 2) / (2 pi) * max(0, cos a)^e  +  reflectivity * delta(wo = mirror(wi))
+
+with a the angle between wo and the mirror direction of wi. Its albedo is at most
+kd + ks + reflectivity per channel (largest at normal incidence), so it conserves energy whenever
+that sum is at most 1. Where it is more (the brief's materials add a highlight and a mirror on top
+of a full diffuse colour: kd + ks + reflectivity = 1.95 for its mirror sphere), all three lobes
+are scaled by 1 / max over the channels of (kd + ks + reflectivity), which keeps their colours and
+proportions: a physically based BSDF never creates light, and a path tracer's paths between two
+such surfaces would otherwise gain energy at every bounce (fireflies of 1e5 after 20 bounces).
+Sampling picks a lobe with probability proportional to the channel means
+of kd, ks and reflectivity (at the hit point), then a cosine-weighted direction (Lambert), the
+cos^e warp around the mirror direction, with density (e + 1) / (2 pi) cos^e a (Phong), or the
+mirror direction itself; ``pdf`` is exactly that density for the two smooth lobes. Flags:
+DiffuseReflection (kd not a constant 0), GlossyReflection (ks > 0), DeltaReflection
+(reflectivity > 0).
+
+How the two models' parameters map: kd and reflectivity mean the same in both. Whitted's ks is
+the highlight's peak value relative to the light; the physical lobe's ks is the share of energy
+the highlight reflects, so the same ks gives a highlight (e + 2) / (2 pi) times as bright at its
+peak (about 8.3 for e = 50) before the light's falloff. Whitted's ambient term has no
+counterpart: a path tracer finds that light by tracing it (indirect illumination).
 
 .. code-block:: xml
 
@@ -54,28 +80,54 @@ import mitsuba as mi
 from .. import params
 from .response import WhittedResponse
 
+DIFFUSE, GLOSSY, MIRROR = 0, 1, 2  # component indices (fixed, whichever lobes are present)
+
 
 def define():
+    sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
+    lobe_flags = (mi.BSDFFlags.DiffuseReflection, mi.BSDFFlags.GlossyReflection,
+                  mi.BSDFFlags.DeltaReflection)
+
     class Phong(mi.BSDF):
         __doc__ = __doc__
 
         def __init__(self, props):
             super().__init__(props)
             self.diffuse = params.texture(props, "phong", "diffuse_reflectance", 0.5)
-            self.specular = params.colour(props, "phong", "specular_reflectance", 1.0)
-            self.exponent = params.number(props, "phong", "exponent", 50.0, minimum=0.0, exclusive=True)
-            self.reflectivity = params.colour(props, "phong", "reflectivity", 0.0, unit=True)
+            self.specular = params.opaque(mi.Color3f(params.colour(props, "phong", "specular_reflectance", 1.0)))
+            self.exponent = params.opaque(mi.Float(params.number(props, "phong", "exponent", 50.0,
+                                                          minimum=0.0, exclusive=True)))
+            self.reflectivity = params.opaque(mi.Color3f(params.colour(props, "phong", "reflectivity", 0.0,
+                                                                unit=True)))
             params.reject_unknown(props, "phong")
-            self.m_flags = (mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide
-                            | mi.BSDFFlags.BackSide)
-            self.m_components = [self.m_flags]
+            self.m_components = [flag | sides for flag in lobe_flags]
+            self._read_lobes()
+
+        def _read_lobes(self):
+            """Which lobes the parameters switch on: plain Python booleans that shape the kernels."""
+            self.has_diffuse = bool(self.diffuse.is_spatially_varying() or self.diffuse.mean() > 0)
+            self.has_glossy = bool(dr.any(self.specular > 0))
+            self.has_mirror = bool(dr.any(self.reflectivity > 0))
+            flags = 0
+            for present, flag in zip((self.has_diffuse, self.has_glossy, self.has_mirror), lobe_flags):
+                if present:
+                    flags |= int(flag)
+            self.m_flags = (flags or int(mi.BSDFFlags.DiffuseReflection)) | int(sides)
+
+        def parameters_changed(self, keys=[]):
+            exponent = params.scalar_of(self.exponent)
+            if not exponent > 0:
+                params.fail("phong", "exponent", f"must be > 0, got {exponent:g}")
+            for value in (self.specular, self.reflectivity, self.exponent):
+                params.opaque(value)
+            self._read_lobes()
 
         # ---- What the scene inspection asks (plain Python, decided once per render) ----
         def whitted_effects(self):
             effects = {"local"}
-            if dr.any(self.specular > 0):
+            if self.has_glossy:
                 effects.add("specular")
-            if dr.any(self.reflectivity > 0):
+            if self.has_mirror:
                 effects.add("reflection")
             if self.diffuse.is_spatially_varying():
                 effects.add("textures")
@@ -88,7 +140,7 @@ def define():
             response.kd = self.diffuse.eval(si, active)
             response.ks = mi.Color3f(self.specular)
             response.exponent = mi.Float(self.exponent)
-            if dr.any(self.reflectivity > 0):
+            if self.has_mirror:
                 response.reflect_weight = mi.Color3f(self.reflectivity)
                 response.reflect_dir = si.to_world(mi.reflect(si.wi))  # mirror about the normal
             return response
@@ -96,45 +148,122 @@ def define():
         def shadow_filter(self, si, active=True):
             return mi.Color3f(0.0)  # opaque
 
-        # ---- Stock integrators: a two-sided Lambertian with albedo kd ----
-        def _same_side(self, si, wo):
-            return mi.Frame3f.cos_theta(si.wi) * mi.Frame3f.cos_theta(wo) > 0
+        # ---- Stock integrators: the physically based three-lobe model ----
+        def lobe_probabilities(self, ctx, si, active):
+            """(diffuse, glossy, mirror) probabilities of choosing each lobe when sampling: in
+            proportion to the channel means of kd (at si), ks and reflectivity, over the lobes
+            that are present and that ``ctx`` enables."""
+            zero = mi.Float(0.0)
+            diffuse = dr.mean(self.diffuse.eval(si, active)) if self.has_diffuse and \
+                ctx.is_enabled(mi.BSDFFlags.DiffuseReflection, DIFFUSE) else zero
+            glossy = dr.mean(self.specular) if self.has_glossy and \
+                ctx.is_enabled(mi.BSDFFlags.GlossyReflection, GLOSSY) else zero
+            mirror = dr.mean(self.reflectivity) if self.has_mirror and \
+                ctx.is_enabled(mi.BSDFFlags.DeltaReflection, MIRROR) else zero
+            total = diffuse + glossy + mirror
+            scale = dr.select(total > 0, dr.rcp(dr.maximum(total, 1e-30)), 0.0)
+            return diffuse * scale, glossy * scale, mirror * scale
+
+        def glossy_pdf(self, cos_alpha):
+            """Density of the cos^e warp around the mirror direction: (e + 1) / (2 pi) cos^e a."""
+            return (self.exponent + 1.0) * dr.inv_two_pi * dr.power(dr.maximum(cos_alpha, 0.0),
+                                                                     self.exponent)
+
+        def _upper(self, si):
+            """(side of wi: +-1, wi turned into the upper hemisphere): both sides are alike."""
+            side = dr.select(mi.Frame3f.cos_theta(si.wi) < 0, -1.0, 1.0)
+            return side, mi.Vector3f(si.wi.x, si.wi.y, dr.abs(si.wi.z))
+
+        def _smooth(self, ctx, si, wi, wo, probabilities, active):
+            """(f * cos, pdf) of the diffuse and glossy lobes for wi, wo in the upper hemisphere."""
+            p_diffuse, p_glossy, _ = probabilities
+            cos_o = mi.Frame3f.cos_theta(wo)
+            valid = active & (cos_o > 0) & (mi.Frame3f.cos_theta(wi) > 0)
+            kd = self.diffuse.eval(si, active)
+            value, pdf = mi.Color3f(0.0), mi.Float(0.0)
+            if self.has_diffuse and ctx.is_enabled(mi.BSDFFlags.DiffuseReflection, DIFFUSE):
+                value += kd * dr.inv_pi * cos_o
+                pdf += p_diffuse * dr.inv_pi * cos_o
+            if self.has_glossy and ctx.is_enabled(mi.BSDFFlags.GlossyReflection, GLOSSY):
+                cos_alpha = dr.dot(wo, mi.Vector3f(-wi.x, -wi.y, wi.z))  # wo . mirror(wi)
+                lobe = dr.power(dr.maximum(cos_alpha, 0.0), self.exponent)
+                value += self.specular * ((self.exponent + 2.0) * dr.inv_two_pi) * lobe * cos_o
+                pdf += p_glossy * self.glossy_pdf(cos_alpha)
+            value *= self.energy_scale(kd)
+            return dr.select(valid, value, 0.0), dr.select(valid, pdf, 0.0)
+
+        def energy_scale(self, kd):
+            """1, or less where kd + ks + reflectivity exceeds 1 in some channel: the factor that
+            keeps the physically based model's albedo at most 1 (the same for every channel)."""
+            return dr.rcp(dr.maximum(1.0, dr.max(kd + self.specular + self.reflectivity)))
 
         def sample(self, ctx, si, sample1, sample2, active=True):
-            side = dr.sign(mi.Frame3f.cos_theta(si.wi))
+            side, wi = self._upper(si)
+            probabilities = self.lobe_probabilities(ctx, si, active)
+            p_diffuse, p_glossy, p_mirror = probabilities
+            choose_mirror = sample1 < p_mirror
+            choose_diffuse = (sample1 >= p_mirror) & (sample1 < p_mirror + p_diffuse)
+            mirror_dir = mi.Vector3f(-wi.x, -wi.y, wi.z)
+
+            # ---- A direction for the chosen lobe, in the upper hemisphere ----
             wo = mi.warp.square_to_cosine_hemisphere(sample2)
-            wo = mi.Vector3f(wo.x, wo.y, wo.z * side)
+            if self.has_glossy:
+                cos_alpha = dr.power(sample2.x, dr.rcp(self.exponent + 1.0))
+                sin_alpha = dr.safe_sqrt(1.0 - dr.square(cos_alpha))
+                sin_phi, cos_phi = dr.sincos(dr.two_pi * sample2.y)
+                around_mirror = mi.Frame3f(mirror_dir).to_world(
+                    mi.Vector3f(sin_alpha * cos_phi, sin_alpha * sin_phi, cos_alpha))
+                wo = dr.select(choose_diffuse, wo, around_mirror)
+            wo = dr.select(choose_mirror, mirror_dir, wo)
+
+            # ---- Its weight: the smooth lobes' mixture, or the mirror's ----
+            value, pdf = self._smooth(ctx, si, wi, wo, probabilities, active)
+            weight = dr.select(pdf > 0, value / dr.maximum(pdf, 1e-30), 0.0)
+            mirror_weight = (self.reflectivity * self.energy_scale(self.diffuse.eval(si, active))
+                             / dr.maximum(p_mirror, 1e-30))
+            valid = active & (mi.Frame3f.cos_theta(wi) > 0) & (p_diffuse + p_glossy + p_mirror > 0)
+
             bs = dr.zeros(mi.BSDFSample3f)
-            bs.wo = wo
-            bs.pdf = mi.warp.square_to_cosine_hemisphere_pdf(mi.Vector3f(wo.x, wo.y, dr.abs(wo.z)))
+            bs.wo = mi.Vector3f(wo.x, wo.y, wo.z * side)
             bs.eta = 1.0
-            bs.sampled_type = mi.UInt32(+mi.BSDFFlags.DiffuseReflection)
-            bs.sampled_component = mi.UInt32(0)
-            enabled = ctx.is_enabled(mi.BSDFFlags.DiffuseReflection)
-            ok = active & enabled & (bs.pdf > 0) & (mi.Frame3f.cos_theta(si.wi) != 0)
-            return bs, dr.select(ok, self.diffuse.eval(si, active), 0.0)
+            bs.pdf = dr.select(valid, dr.select(choose_mirror, p_mirror, pdf), 0.0)
+            bs.sampled_component = dr.select(choose_mirror, mi.UInt32(MIRROR),
+                                             dr.select(choose_diffuse, mi.UInt32(DIFFUSE),
+                                                       mi.UInt32(GLOSSY)))
+            bs.sampled_type = dr.select(choose_mirror, mi.UInt32(+mi.BSDFFlags.DeltaReflection),
+                                        dr.select(choose_diffuse,
+                                                  mi.UInt32(+mi.BSDFFlags.DiffuseReflection),
+                                                  mi.UInt32(+mi.BSDFFlags.GlossyReflection)))
+            weight = dr.select(choose_mirror, mirror_weight, weight)
+            return bs, dr.select(valid & (bs.pdf > 0), weight, 0.0)
+
+        def _eval_pdf(self, ctx, si, wo, active):
+            side, wi = self._upper(si)
+            same_side = mi.Frame3f.cos_theta(si.wi) * mi.Frame3f.cos_theta(wo) > 0
+            wo_up = mi.Vector3f(wo.x, wo.y, wo.z * side)
+            return self._smooth(ctx, si, wi, wo_up, self.lobe_probabilities(ctx, si, active),
+                                active & same_side)
 
         def eval(self, ctx, si, wo, active=True):
-            ok = active & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection) & self._same_side(si, wo)
-            value = self.diffuse.eval(si, active) * dr.inv_pi * dr.abs(mi.Frame3f.cos_theta(wo))
-            return dr.select(ok, value, 0.0)
+            return self._eval_pdf(ctx, si, wo, active)[0]
 
         def pdf(self, ctx, si, wo, active=True):
-            ok = active & ctx.is_enabled(mi.BSDFFlags.DiffuseReflection) & self._same_side(si, wo)
-            return dr.select(ok, dr.inv_pi * dr.abs(mi.Frame3f.cos_theta(wo)), 0.0)
+            return self._eval_pdf(ctx, si, wo, active)[1]
 
         def eval_pdf(self, ctx, si, wo, active=True):
-            return self.eval(ctx, si, wo, active), self.pdf(ctx, si, wo, active)
+            return self._eval_pdf(ctx, si, wo, active)
 
         def eval_diffuse_reflectance(self, si, active=True):
             return self.diffuse.eval(si, active)
 
         def traverse(self, callback):
             callback.put("diffuse_reflectance", self.diffuse, mi.ParamFlags.Differentiable)
+            callback.put("specular_reflectance", self.specular, mi.ParamFlags.Differentiable)
+            callback.put("exponent", self.exponent, mi.ParamFlags.Differentiable)
+            callback.put("reflectivity", self.reflectivity, mi.ParamFlags.Differentiable)
 
         def to_string(self):
             return (f"Phong[diffuse_reflectance={self.diffuse}, specular_reflectance="
-                    f"{list(self.specular)}, exponent={self.exponent}, "
-                    f"reflectivity={list(self.reflectivity)}]")
+                    f"{self.specular}, exponent={self.exponent}, reflectivity={self.reflectivity}]")
 
     return Phong

@@ -35,6 +35,8 @@ from dataclasses import dataclass
 import drjit as dr
 import mitsuba as mi
 
+from .. import registry
+
 # Mitsuba BSDF classes the integrator understands (class_name() -> what they are).
 STOCK_BSDFS = {
     "SmoothDiffuse": "diffuse",
@@ -69,7 +71,8 @@ class WhittedResponse:
 
 
 def is_ours(bsdf) -> bool:
-    return hasattr(bsdf, "whitted_response")
+    """A BSDF of this package (``phong``, ``passthrough``): it answers for itself."""
+    return registry.is_plugin(bsdf, "phong", "passthrough")
 
 
 def _delta_lobe(bsdf, si, lobe, active):
