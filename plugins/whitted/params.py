@@ -86,11 +86,22 @@ def texture(props, plugin: str, name: str, default, *, unit: bool = False) -> mi
     return mi.load_dict({"type": "srgb", "color": rgb}, parallel=False)
 
 
-def constant_of(tex: mi.Texture):
-    """The constant colour of an `srgb`/`uniform` texture made by `texture()`, or None if it varies."""
-    if tex.is_spatially_varying():
-        return None
-    return tex.mean()
+def opaque(value):
+    """A plugin's parameter as Mitsuba keeps one: a Dr.Jit value (never a Python float, which
+    ``params.update()`` cannot write into), opaque in the JIT variants so that changing it reuses
+    the compiled kernels instead of baking the new value into new ones."""
+    import drjit as dr
+
+    if dr.is_jit_v(value):
+        dr.make_opaque(value)
+    return value
+
+
+def scalar_of(value) -> float:
+    """A width-1 parameter (Float, or one channel) as a Python float."""
+    import drjit as dr
+
+    return float(dr.ravel(value)[0]) if dr.is_array_v(value) else float(value)
 
 
 def image(props, plugin: str, wrap_mode: str = "repeat") -> mi.Texture:

@@ -68,6 +68,14 @@ its other child (a hit has at most two: mirror and transmitted) in a pending slo
 when a branch ends, the deepest pending child is resumed. The slots are fixed loop variables, one
 per depth, plus a bitmask of those in use.
 
+It is differentiable in forward mode, as Mitsuba's integrators are used: enable the gradient of
+a scene parameter (``mi.traverse``), render with ``mi.render(scene, params)``, then
+``dr.forward(params[key])`` and ``dr.grad(image)`` is the image's derivative (its render is
+deterministic: the derivative is exact, not an estimate). Reverse mode (``dr.backward``) is not:
+Dr.Jit 1.5 differentiates a symbolic loop in reverse only when given a bound on its iterations,
+and with one (2^max_depth here) it generates invalid LLVM code for this loop; use ``prb`` for
+reverse-mode gradients (our BSDFs and textures are differentiable there).
+
 .. code-block:: xml
 
     <integrator type="whitted">
@@ -108,6 +116,14 @@ def define():
     def negate(mask):
         """Logical not of a mask (a Python bool in scalar variants, where ~True is -2)."""
         return ~mask if jit else not mask
+
+    def full_width(value, width):
+        """``value`` widened to ``width`` lanes. Every variable of a loop's state must be: one
+        of width 1 (a literal, a ray's time) breaks the loop's derivatives (Dr.Jit 1.5)."""
+        if not jit:
+            return value
+        zeros = dr.zeros(type(value), width)
+        return value | zeros if type(value) is mi.Bool else value + zeros
 
     def one_if(mask):
         """1 where ``mask`` holds, else 0: a per-lane ray counter increment."""
@@ -175,6 +191,17 @@ def define():
             self.prepare(scene, sensor, spp)
             return super().render(scene, sensor, seed, spp, develop, evaluate)
 
+        def render_forward(self, scene, params, sensor=0, seed=0, spp=0):
+            """The image's derivative along the gradients set on ``params`` (forward mode)."""
+            with dr.resume_grad():
+                image = self.render(scene, sensor, seed, spp, True, False)
+                return dr.forward_to(image)
+
+        def render_backward(self, scene, params, grad_in, sensor=0, seed=0, spp=0):
+            raise NotImplementedError(
+                "the whitted integrator is differentiable in forward mode only (dr.forward); "
+                "for reverse mode render with prb")
+
         def ray_counts(self) -> dict:
             """Rays cast by kind during the last render."""
             if self._counts is None:
@@ -207,11 +234,14 @@ def define():
                 ray = dr.select(alive, spawn_to(hit_si, light_pos, floor), ray)
                 return ray, transmittance, alive, layers, cast
 
-            state = (spawn_to(si, light_pos, floor),  # shadow segment still to test
-                     mi.Color3f(1.0),              # what the crossed surfaces let through
-                     mi.Bool(active),              # still walking toward the light
-                     mi.UInt32(0),                 # surfaces crossed
-                     mi.UInt32(0))                 # shadow rays cast
+            segment = spawn_to(si, light_pos, floor)
+            width = dr.width(segment.o)
+            segment.time = full_width(segment.time, width)
+            state = (segment,                              # shadow segment still to test
+                     full_width(mi.Color3f(1.0), width),   # what the crossed surfaces let through
+                     full_width(mi.Bool(active), width),   # still walking toward the light
+                     full_width(mi.UInt32(0), width),      # surfaces crossed
+                     full_width(mi.UInt32(0), width))      # shadow rays cast
             _, transmittance, _, _, cast = dr.while_loop(
                 state, cond, body, labels=("ray", "transmittance", "alive", "layers", "cast"),
                 label="whitted_shadow")

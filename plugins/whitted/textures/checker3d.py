@@ -38,6 +38,9 @@ A = p[a] / scale and B = p[b] / scale::
 With "trunc" the cells touching 0 are twice as wide (int() maps (-1, 1) to 0), as in the brief's
 picture; "floor" gives equal cells everywhere. Cell indices are exact for |A|, |B| < 2^23.
 
+``color0``, ``color1`` (differentiable) and ``scale`` (differentiable, discontinuous: it moves
+the cell edges) are exposed to ``mi.traverse``; the axes and the rounding are fixed at load.
+
 .. code-block:: xml
 
     <texture type="checker3d" name="diffuse_reflectance">
@@ -58,10 +61,12 @@ def define():
 
         def __init__(self, props):
             super().__init__(props)
-            self.color0 = params.colour(props, "checker3d", "color0", 0.0)
-            self.color1 = params.colour(props, "checker3d", "color1", [0.8, 0.0, 0.8])
+            self.color0 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color0", 0.0)))
+            self.color1 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color1",
+                                                                 [0.8, 0.0, 0.8])))
             self.axis_a, self.axis_b = params.axes(props, "checker3d", "axes", "yz")
-            self.scale = params.number(props, "checker3d", "scale", 1.0, minimum=0.0, exclusive=True)
+            self.scale = params.opaque(mi.Float(params.number(props, "checker3d", "scale", 1.0,
+                                                              minimum=0.0, exclusive=True)))
             self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
             params.reject_unknown(props, "checker3d")
 
@@ -79,13 +84,21 @@ def define():
             return dr.mean(self.eval(si, active))
 
         def mean(self):
-            return 0.5 * float(dr.mean(self.color0 + self.color1))
+            return 0.5 * params.scalar_of(dr.mean(self.color0 + self.color1))
 
         def is_spatially_varying(self):
             return True
 
         def traverse(self, callback):
-            """Nothing to expose: the colours and cell size are fixed at load."""
+            callback.put("color0", self.color0, mi.ParamFlags.Differentiable)
+            callback.put("color1", self.color1, mi.ParamFlags.Differentiable)
+            callback.put("scale", self.scale, mi.ParamFlags.Differentiable | mi.ParamFlags.Discontinuous)
+
+        def parameters_changed(self, keys=[]):
+            if not params.scalar_of(self.scale) > 0:
+                params.fail("checker3d", "scale", f"must be > 0, got {params.scalar_of(self.scale):g}")
+            for value in (self.color0, self.color1, self.scale):
+                params.opaque(value)
 
         def to_string(self):
             return (f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "

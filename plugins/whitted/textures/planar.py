@@ -37,6 +37,9 @@ OpenGL texture coordinates in the brief (Mitsuba's bitmap has v = 0 at the top r
 [0, 1] the bitmap's wrap mode applies (repeat by default). It ignores the shape's own uv, so any
 shape can carry it; it is meant for planes.
 
+``min`` and ``max`` (as Point2f (a, b), differentiable) and the image (``image.data``, the
+bitmap's own parameters) are exposed to ``mi.traverse``; the axes are fixed at load.
+
 .. code-block:: xml
 
     <texture type="planar" name="diffuse_reflectance">
@@ -62,18 +65,27 @@ def define():
             self.axis_a, self.axis_b = params.axes(props, "planar", "axes", "xz")
             lo = props.get("min", mi.ScalarPoint3f(0, 0, 0)) if "min" in props else [0, 0]
             hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if "max" in props else [1, 1]
-            self.a1, self.b1 = float(lo[0]), float(lo[1])
-            self.a2, self.b2 = float(hi[0]), float(hi[1])
-            if not (self.a2 != self.a1 and self.b2 != self.b1):
-                params.fail("planar", "max", "must differ from 'min' in both coordinates "
-                                             f"(min = ({self.a1}, {self.b1}), max = ({self.a2}, {self.b2}))")
+            self.min = params.opaque(mi.Point2f(float(lo[0]), float(lo[1])))  # (a1, b1)
+            self.max = params.opaque(mi.Point2f(float(hi[0]), float(hi[1])))  # (a2, b2)
+            self._check_range()
             self.image = params.image(props, "planar")
             params.reject_unknown(props, "planar")
 
+        def _check_range(self):
+            lo, hi = self.corners()
+            if not (hi[0] != lo[0] and hi[1] != lo[1]):
+                params.fail("planar", "max", "must differ from 'min' in both coordinates "
+                                             f"(min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))")
+
+        def corners(self):
+            """((a1, b1), (a2, b2)) as Python floats."""
+            return tuple(tuple(params.scalar_of(point[i]) for i in range(2))
+                         for point in (self.min, self.max))
+
         def uv(self, p):
             """The brief's (s, t) at world points p."""
-            s = (p[self.axis_a] - self.a1) / (self.a2 - self.a1)
-            t = (p[self.axis_b] - self.b1) / (self.b2 - self.b1)
+            s = (p[self.axis_a] - self.min.x) * dr.rcp(self.max.x - self.min.x)
+            t = (p[self.axis_b] - self.min.y) * dr.rcp(self.max.y - self.min.y)
             return mi.Point2f(s, t)
 
         def eval(self, si, active=True):
@@ -92,10 +104,18 @@ def define():
             return True
 
         def traverse(self, callback):
-            callback.put("image", self.image, mi.ParamFlags.NonDifferentiable)
+            callback.put("min", self.min, mi.ParamFlags.Differentiable)
+            callback.put("max", self.max, mi.ParamFlags.Differentiable)
+            callback.put("image", self.image, mi.ParamFlags.Differentiable)
+
+        def parameters_changed(self, keys=[]):
+            self._check_range()
+            for value in (self.min, self.max):
+                params.opaque(value)
 
         def to_string(self):
+            lo, hi = self.corners()
             return (f"Planar[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, "
-                    f"min=({self.a1}, {self.b1}), max=({self.a2}, {self.b2}), image={self.image}]")
+                    f"min={lo}, max={hi}, image={self.image}]")
 
     return Planar

@@ -27,6 +27,8 @@ asin of that is NaN. The image is looked up at Mitsuba uv = (s, 1 - t), so the t
 at the sphere's +y pole. The mapping ignores n.z: the front and back hemispheres (along z) show
 the same image, mirrored -- that is the brief's formula, not an error here.
 
+The image's parameters (``image.data``, ``image.to_uv``) are exposed to ``mi.traverse``.
+
 .. code-block:: xml
 
     <shape type="sphere">
@@ -79,7 +81,7 @@ def define():
             return True
 
         def traverse(self, callback):
-            callback.put("image", self.image, mi.ParamFlags.NonDifferentiable)
+            callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
         def to_string(self):
             return f"Spheremap[image={self.image}]"
