@@ -142,6 +142,13 @@ OPTION_CASES = [
     ("max_depth_option_zero", ["--max-depth", "0"], ["--max-depth", "at least 1"]),
     ("unknown_variant", ["--variant", "llvm_ad_rgbz"], ["unknown Mitsuba variant", "llvm_ad_rgbz"]),
     ("spectral_variant", ["--variant", "scalar_spectral"], ["RGB only"]),
+    ("integrator_unknown", ["--integrator", "bogus"], ["--integrator", "no integrator called 'bogus'"]),
+    ("integrator_not_an_integrator", ["--integrator", "diffuse"], ["--integrator", "not an integrator"]),
+    ("integrator_malformed", ["--integrator", "path:max_depth"], ["--integrator", "key=value"]),
+    ("integrator_unknown_parameter", ["--integrator", "path:glow=1"], ["--integrator", "glow"]),
+    ("integrator_with_adaptive", ["--integrator", "path", "--adaptive", "0.1"], ["--adaptive", "whitted"]),
+    ("integrator_with_reference", ["--integrator", "path", "--engine", "reference"],
+     ["--integrator", "mitsuba engine"]),
 ]
 
 

@@ -52,6 +52,9 @@ def _parser() -> argparse.ArgumentParser:
     render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
     render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
                         help="mitsuba (the plugins) or reference (the numpy tracer)")
+    render.add_argument("--integrator", metavar="NAME[:key=value,...]",
+                        help="render with this Mitsuba integrator instead of the scene's, e.g. "
+                             "path, path:max_depth=8, volpath, direct")
 
     stages = commands.add_parser("stages", help="render every feature stage and a contact sheet")
     stages.add_argument("--scenes", default="scenes/stages", help="folder of NN_name.xml stage scenes")
@@ -85,7 +88,8 @@ def command_render(args) -> int:
         _use_mitsuba(args.variant)
     image, stats = render_file(args.scene, size=args.size, spp=args.spp, aa=args.aa,
                                max_depth=args.max_depth, variant=args.variant, engine=args.engine,
-                               adaptive=args.adaptive, recurse=args.recurse)
+                               adaptive=args.adaptive, recurse=args.recurse,
+                               integrator=args.integrator)
     exr, png = save_render(output, image)
     print(f"wrote {exr} and {png}")
     print(stats.line())
@@ -106,8 +110,10 @@ def command_effects(args) -> int:
     from .loading import load_scene
 
     scene = load_scene(args.scene)
+    from .registry import is_plugin
+
     integrator = scene.integrator()
-    if not hasattr(integrator, "prepare"):
+    if not is_plugin(integrator, "whitted"):
         raise WhittedError(f"{args.scene}: the scene's integrator is not 'whitted'")
     effects = integrator.prepare(scene)
     if args.json:

@@ -165,13 +165,17 @@ def mitsuba_message(error: Exception) -> str:
     return f"{first} {details}".strip() if details else first
 
 
-def load_scene(path: str | Path, overrides: dict[str, object] | None = None):
+def load_scene(path: str | Path, overrides: dict[str, object] | None = None, *,
+               inspect: bool = True):
     """Load ``path`` with Mitsuba (variant already set, plugins registered) and check it.
 
-    Returns the mi.Scene. When its integrator is ours, the scene is inspected as a render would
-    (unsupported BSDFs or lights raise here, at load, not half-way through a render).
+    Returns the mi.Scene. When its integrator is ``whitted`` (and ``inspect``: False when another
+    integrator will render it), the scene is inspected as a render would (unsupported BSDFs or
+    lights raise here, at load, not half-way through a render).
     """
     import mitsuba as mi
+
+    from .registry import is_plugin
 
     values = check_overrides(path, overrides or {})
     check_values(path, {**read_defaults(path), **values})
@@ -186,7 +190,7 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None):
     integrator = scene.integrator()
     if integrator is None:
         raise WhittedError(f"{path}: the scene has no <integrator>: add <integrator type=\"whitted\"/>")
-    if hasattr(integrator, "prepare"):
+    if inspect and is_plugin(integrator, "whitted"):
         try:
             effects = integrator.prepare(scene)
         except WhittedError as exc:

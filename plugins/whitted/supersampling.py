@@ -303,12 +303,13 @@ def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
 
 def _prepare(scene, n: int) -> None:
     """Reset the whitted integrator's counters and effects for a render of n x n samples."""
+    from .registry import is_plugin
+
     integrator = scene.integrator()
-    if not isinstance(integrator, _sampling_integrator()):
-        raise WhittedError(f"adaptive and study renders need a sampling integrator, not "
-                           f"{type(integrator).__name__}")
-    if hasattr(integrator, "prepare"):
-        integrator.prepare(scene, 0, n * n)
+    if not is_plugin(integrator, "whitted"):
+        raise WhittedError(f"adaptive and study renders need the whitted integrator, not "
+                           f"{integrator.class_name()} (render with --spp or --aa instead)")
+    integrator.prepare(scene, 0, n * n)
 
 
 def _jit() -> bool:
@@ -317,8 +318,3 @@ def _jit() -> bool:
 
     return dr.is_jit_v(mi.Float)
 
-
-def _sampling_integrator():
-    import mitsuba as mi
-
-    return mi.SamplingIntegrator
