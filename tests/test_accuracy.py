@@ -171,7 +171,7 @@ def small_study(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("study")
     report = study.run_study(SCENES / "stages" / "08_refraction.xml", size="24x24", out=out, repeat=1,
-                             variant="llvm_ad_rgb", check=True, check_side=16)
+                             variant="llvm_ad_rgb", check=True, check_side=16, physical_spp=16)
     return out, report
 
 
@@ -182,7 +182,7 @@ def test_study_writes_every_file_with_every_column(small_study):
     for name in ("study.json", "study.csv", "study.md", "study.png"):
         assert (out / name).stat().st_size > 0, name
     rows = json.loads((out / "study.json").read_text())["runs"]
-    expected = sum(len(values) for values in study.SWEEPS.values())
+    expected = sum(len(values) for values in study.SWEEPS.values()) + 1  # + the physical model's row
     assert len(rows) == expected
     required = ("knob", "value", "time_s", "compile_s", "rays", "flip", "de2000_mean", "de2000_p99", "rmse")
     for row in rows:
@@ -223,3 +223,15 @@ def test_pareto_front_keeps_only_unbeaten_runs():
     rows = [{"time_s": 1, "flip": 0.5}, {"time_s": 2, "flip": 0.6}, {"time_s": 3, "flip": 0.1},
             {"time_s": 0.5, "flip": 0.9}, {"time_s": 4, "flip": None}]
     assert [(r["time_s"], r["flip"]) for r in pareto(rows)] == [(0.5, 0.9), (1, 0.5), (3, 0.1)]
+
+
+def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study):
+    from whitted import study
+
+    _, report = small_study
+    physical = [row for row in report["runs"] if row["knob"] == "physical"]
+    assert len(physical) == 1
+    row = physical[0]
+    assert row["value"] == 16 and row["rays"] == 24 * 24 * 16
+    assert 0 < row["flip"] < 1 and row["de2000_mean"] > 0  # the models differ, measurably
+    assert row not in study.pareto(report["runs"])

@@ -55,6 +55,7 @@ SWEEPS = {
     "size": [0.5, 1.0, 2.0],
 }
 ADAPTIVE_N = 4
+PHYSICAL_SPP = 256  # samples per pixel of the physical model's row (path, jittered)
 RECURSE_FACTOR = 10  # the recursive series' second-level threshold: 10 T
 METRICS = ("flip", "de2000_mean", "de2000_p99", "rmse")
 RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
@@ -106,37 +107,31 @@ class Renderer:
         import mitsuba as mi
 
         self.scene = scene
+        from .registry import is_plugin
+
         self.integrator = scene.integrator()
-        if not hasattr(self.integrator, "prepare"):
+        if not is_plugin(self.integrator, "whitted"):
             raise WhittedError("the study needs the scene's integrator to be 'whitted'")
         self.jit = dr.is_jit_v(mi.Float)
 
     def render(self, setting: Setting):
         """(image, seconds, compile seconds, rays, refined pixels) of one render."""
-        import drjit as dr
-
         from . import supersampling
-        from .render import compile_seconds
+        from .render import compile_seconds, kernel_history
 
         self.integrator.max_depth = setting.max_depth
         self.integrator.min_weight = setting.min_weight
-        if self.jit:
-            dr.set_flag(dr.JitFlag.KernelHistory, True)
-            dr.kernel_history()
-        start = time.perf_counter()
         refined = None
-        if setting.adaptive is None:
-            image = supersampling.render_uniform(self.scene, setting.n, setting.width, setting.height)
-        else:
-            result = supersampling.render_adaptive(self.scene, setting.adaptive, setting.n,
-                                                   setting.width, setting.height, setting.recurse)
-            image, refined = result.image, result.refined
-        seconds = time.perf_counter() - start
-        compiled = 0.0
-        if self.jit:
-            compiled = compile_seconds(dr.kernel_history())
-            dr.set_flag(dr.JitFlag.KernelHistory, False)
-        return image, seconds, compiled, self.integrator.ray_counts(), refined
+        with kernel_history() as history:
+            start = time.perf_counter()
+            if setting.adaptive is None:
+                image = supersampling.render_uniform(self.scene, setting.n, setting.width, setting.height)
+            else:
+                result = supersampling.render_adaptive(self.scene, setting.adaptive, setting.n,
+                                                       setting.width, setting.height, setting.recurse)
+                image, refined = result.image, result.refined
+            seconds = time.perf_counter() - start
+        return image, seconds, compile_seconds(history.kernels), self.integrator.ray_counts(), refined
 
     def timed(self, knob, value, setting: Setting, repeat: int, truth=None) -> tuple[Run, np.ndarray]:
         """The first (compiling) render, then ``repeat`` warm ones; metrics against ``truth``."""
@@ -244,8 +239,12 @@ def check_truth(scene_path, renderer: Renderer, film: tuple[int, int], side: int
 
 def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/study"), repeat: int = 3,
               variant: str | None = None, check: bool = True, check_side: int = CHECK_SIDE,
-              progress=None) -> dict:
-    """The whole study: returns {"scene", "variant", "truth", "check", "runs"} and writes the files."""
+              progress=None, physical_spp: int = PHYSICAL_SPP, physical: str = "path") -> dict:
+    """The whole study: returns {"scene", "variant", "truth", "check", "runs"} and writes the files.
+
+    ``physical_spp``: samples per pixel of the physical model's row (`whitted.physical.study_row`,
+    the ``physical`` integrator against a truth with the same light); 0 leaves the row out.
+    """
     import whitted
 
     from .images import output_paths
@@ -265,7 +264,7 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
     base = Setting(max(1, math.isqrt(int(sensor.sampler().sample_count()))),
                    renderer.integrator.max_depth, renderer.integrator.min_weight, width, height)
     plan = settings_of(base)
-    bar = Progress(len(plan) + 1 + int(check), progress)
+    bar = Progress(len(plan) + 1 + int(check) + int(physical_spp > 0), progress)
 
     checked = None
     if check:
@@ -284,6 +283,16 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
         run, _ = renderer.timed(knob, value, setting, repeat, reference_image)
         runs.append(run)
         bar.step(f"{knob} = {value:g}")
+    if physical_spp > 0:
+        from .physical import study_row
+
+        bar.show(f"{physical} at {physical_spp} spp")
+        row = study_row(scene, width, height, physical_spp, physical)
+        runs.append(Run("physical", physical_spp, Setting(physical_spp, -1, 0.0, width, height),
+                        row["time_s"], row["compile_s"], row["rays"], None,
+                        {"flip": row["metrics"]["flip_mean"], "de2000_mean": row["metrics"]["de2000_mean"],
+                         "de2000_p99": row["metrics"]["de2000_p99"], "rmse": row["metrics"]["rmse"]}))
+        bar.step(f"{physical} at {physical_spp} spp")
     bar.close()
 
     report = {"scene": str(scene_path), "variant": chosen, "width": width, "height": height,
@@ -297,8 +306,10 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
 # ---- The files ---------------------------------------------------------------------------------
 
 def pareto(rows: list[dict], metric: str = "flip") -> list[dict]:
-    """The rows no other row beats in both time and error (ties kept), fastest first."""
-    scored = sorted((r for r in rows if r[metric] is not None), key=lambda r: (r["time_s"], r[metric]))
+    """The rows no other row beats in both time and error (ties kept), fastest first (the
+    physical model's row has a truth of its own and is left out)."""
+    scored = sorted((r for r in rows if r[metric] is not None and r.get("knob") != "physical"),
+                    key=lambda r: (r["time_s"], r[metric]))
     front, best = [], math.inf
     for row in scored:
         if row[metric] < best:
@@ -364,6 +375,15 @@ def markdown(report: dict) -> str:
         lines.append("| " + " | ".join(_cell(row[key], key) + (mark if key == "value" else "")
                                        for key in keys) + " |")
     lines += ["", "\\* on the Pareto front of FLIP against time."]
+    physical = [r for r in rows if r["knob"] == "physical"]
+    if physical:
+        r = physical[0]
+        lines += ["", f"The physical row is what Whitted's model leaves out (`whitted.physical`): Mitsuba's "
+                      f"path tracer at {r['n']} jittered samples per pixel against a truth of its own, the "
+                      f"whitted integrator at the truth's settings with the same light (falloff 1/d², the "
+                      f"light times d0², and π d0² for the path tracer, d0 the median light distance of "
+                      f"what the camera sees). Its error is the model's, not a knob's: indirect light "
+                      f"against ambient, the glass's black shadow and the highlights' normalisation."]
     saving = adaptive_saving(rows)
     if saving:
         lines.append("")
@@ -385,7 +405,7 @@ def plot(report: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = [r for r in report["runs"] if r["flip"] is not None]
+    rows = [r for r in report["runs"] if r["flip"] is not None and r["knob"] != "physical"]
     figure, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     for ax, metric, label in ((axes[0], "flip", "FLIP mean"), (axes[1], "de2000_mean", "ΔE2000 mean")):
         for knob in SWEEPS:
@@ -454,12 +474,15 @@ def add_parser(subparsers):
     parser.add_argument("--variant")
     parser.add_argument("--no-check", action="store_true",
                         help="skip the check of the truth against the reference engine")
+    parser.add_argument("--physical-spp", type=int, default=PHYSICAL_SPP, metavar="N",
+                        help="samples per pixel of the path tracer's row (what Whitted's model leaves "
+                             "out); 0 leaves it out")
     return parser
 
 
 def run(args) -> int:
     report = run_study(args.scene, size=args.size, out=Path(args.out), repeat=args.repeat,
-                       variant=args.variant, check=not args.no_check)
+                       variant=args.variant, check=not args.no_check, physical_spp=args.physical_spp)
     check = report["check"]
     if check:
         print(f"truth against the reference engine at {check['width']}x{check['height']}: FLIP "
