@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from whitted.images import encode_png
+from whitted.images import write_png
 
 TEXTURES = Path(__file__).resolve().parent.parent / "scenes" / "textures"
 
@@ -45,7 +45,7 @@ def main() -> None:
     TEXTURES.mkdir(parents=True, exist_ok=True)
     for name, rgb in (("floor.png", floor()), ("globe.png", globe())):
         # The colours above are sRGB-encoded values: write them as 8-bit as they are.
-        (TEXTURES / name).write_bytes(encode_png(np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8)))
+        write_png(TEXTURES / name, np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8))
         print(f"wrote {TEXTURES / name}")
 
 

@@ -125,8 +125,9 @@ SCENE_CASES = [
      ["position", "finite"]),
     ("scale_zero", mutate(STAGE, '<scale x="25" y="95" z="1"/>', '<scale x="0" y="95" z="1"/>'), [], {},
      ["scale of 0"]),
-    ("undeclared_override", STAGE.replace('<default name="spp" value="1"/>', "").replace("$spp", "1"),
-     ["--spp", "4"], {}, ["no <default name=\"spp\">"]),
+    ("undeclared_override", STAGE.replace('<default name="max_depth" value="6"/>', "").replace("$max_depth", "6"),
+     ["--max-depth", "4"], {}, ["no <default name=\"max_depth\">"]),
+    ("undeclared_define", STAGE, ["-D", "glow=3"], {}, ["no <default name=\"glow\">"]),
     ("unknown_reference", mutate(STAGE, '<ref id="red"/>', '<ref id="nobody"/>'), [], {}, ["nobody"]),
     ("duplicate_id", mutate(STAGE, 'id="red"', 'id="floor"'), [], {}, ["floor"]),
 ]

@@ -13,7 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from whitted.compare import METRICS, add_parser, compare_files, compare_images, run
+from whitted.cli import command_compare as run
+from whitted.cli import parser
+from whitted.compare import METRICS, compare_files, compare_images
 from whitted.errors import WhittedError
 from whitted.images import encode_exr, read_png
 
@@ -27,9 +29,7 @@ def gradient(height=16, width=24) -> np.ndarray:
 
 
 def parse(*argv) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="whitted")
-    add_parser(parser.add_subparsers(dest="command", required=True))
-    return parser.parse_args(["compare", *map(str, argv)])
+    return parser().parse_args(["compare", *map(str, argv)])
 
 
 def exr(tmp_path, name, image) -> Path:
@@ -230,7 +230,7 @@ def test_map_is_a_png_and_no_temporary_is_left(tmp_path, capsys):
 
 
 def test_map_write_failure_leaves_nothing(tmp_path, monkeypatch):
-    import whitted.compare as compare
+    import whitted.files as files
 
     a = exr(tmp_path, "a.exr", gradient())
     out = tmp_path / "maps"
@@ -239,8 +239,8 @@ def test_map_write_failure_leaves_nothing(tmp_path, monkeypatch):
     def broken(*_):
         raise OSError("disk full")
 
-    monkeypatch.setattr(compare.os, "replace", broken)
-    with pytest.raises(OSError):
+    monkeypatch.setattr(files.os, "replace", broken)
+    with pytest.raises(WhittedError, match="disk full"):  # one line for the user, not a traceback
         run(parse(a, a, "--map", out / "err.png"))
     assert os.listdir(out) == []
 
@@ -251,11 +251,7 @@ def test_the_command_in_a_fresh_process(tmp_path):
     changed = gradient()
     changed[4:8, 4:8] = 0.9
     b = exr(tmp_path, "b.exr", changed)
-    code = ("import sys, argparse\n"
-            "from whitted.compare import add_parser, run\n"
-            "p = argparse.ArgumentParser(prog='whitted')\n"
-            "add_parser(p.add_subparsers(dest='command'))\n"
-            "sys.exit(run(p.parse_args(sys.argv[1:])))\n")
+    code = "import sys\nfrom whitted.cli import main\nsys.exit(main(sys.argv[1:]))\n"
     env = dict(os.environ, PYTHONPATH=str(PLUGINS))
     differ = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(b), "--max-flip", "0", "--json"],
                             capture_output=True, text=True, env=env, timeout=120)

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 
 from whitted.errors import WhittedError
-from whitted.images import encode_exr, encode_png
+from whitted.images import encode_exr, write_png
 from whitted.reference import load_scene, render
-from whitted.reference.scene import Bitmap, Spheremap
+from whitted.reference.textures import Bitmap, Spheremap
 from whitted.reference.trace import Hit, Tracer, fresnel, hit_at, intersect
 
 PLUGINS = Path(__file__).resolve().parents[1] / "plugins"
@@ -277,7 +277,7 @@ def test_bitmap_lookup_matches_mitsuba(tmp_path, suffix):
     if suffix == ".exr":
         encode_exr(path, rng.random((5, 7, 3)).astype(np.float32))
     else:
-        path.write_bytes(encode_png(rng.integers(0, 256, (5, 7, 3)).astype(np.uint8)))
+        write_png(path, rng.integers(0, 256, (5, 7, 3)).astype(np.uint8))
     uv = rng.uniform(-2.5, 3.5, (300, 2))
     np.save(tmp_path / "uv.npy", uv)
     expected = run_mitsuba(BITMAP_SCRIPT, tmp_path, tmp_path / "uv.npy", path)

@@ -145,7 +145,7 @@ def test_integrator_option_can_name_whitted_itself(tmp_path):
 
 
 def test_integrator_spec_is_parsed_as_mitsuba_types():
-    from whitted.render import integrator_of
+    from whitted.stock import integrator_of
 
     assert integrator_of("path") == {"type": "path"}
     assert integrator_of("path:max_depth=8,hide_emitters=true, rr_depth = 3") == {

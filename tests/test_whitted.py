@@ -137,10 +137,10 @@ def test_point_in_shadow_gets_ambient_only(tmp_path, llvm):
 
 def _quadrant_png(path):
     """A 2x2 PNG: top row red, green; bottom row blue, white."""
-    from whitted.images import encode_png
+    from whitted.images import write_png
 
     pixels = np.array([[[255, 0, 0], [0, 255, 0]], [[0, 0, 255], [255, 255, 255]]], dtype=np.uint8)
-    path.write_bytes(encode_png(pixels))
+    write_png(path, pixels)
     return path
 
 

@@ -22,9 +22,9 @@ files of one size. The metrics (`compare_images`):
 `compare_images` also returns the per-pixel FLIP error (key ``flip_map``, H x W float32 in [0, 1]);
 ``--map`` writes it as a PNG heat map with FLIP's magma colour map (`heat_map`).
 
-Exit status of the command: 0, or 1 when ``--max-flip`` (flip_mean) or ``--max-de`` (de2000_mean)
-is exceeded (the metrics that did are named), or when either image has NaN/inf pixels while a
-limit is given. A bad file raises `WhittedError` (the CLI prints it, exit status 2).
+Exit status of the command (`whitted.cli`): 0, or 1 when ``--max-flip`` (flip_mean) or ``--max-de``
+(de2000_mean) is exceeded (the metrics that did are named), or when either image has NaN/inf
+pixels while a limit is given. A bad file raises `WhittedError` (the CLI prints it, exit status 2).
 
 flip_evaluator and colour are imported inside the functions: both are slow to import, and
 colour-science warns on import about optional packages (silenced here).
@@ -34,14 +34,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .errors import WhittedError
+from .files import check_folder, write_whole
 
 METRICS = ("flip_mean", "de2000_mean", "de2000_p99", "rmse", "max_abs", "frac_over_0_01",
            "mean_abs", "nonfinite")
@@ -90,15 +88,14 @@ def flip_map(ldr_a: np.ndarray, ldr_b: np.ndarray, magma: bool = False):
 
 def delta_e_2000(linear_a: np.ndarray, linear_b: np.ndarray) -> np.ndarray:
     """Per-pixel CIEDE2000 of two linear sRGB images (H, W, 3): sRGB -> XYZ -> Lab (D65)."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        import colour
+    from .images import colour_science
 
-        space = colour.RGB_COLOURSPACES["sRGB"]
-        labs = [colour.XYZ_to_Lab(colour.RGB_to_XYZ(image, space, apply_cctf_decoding=False),
-                                  space.whitepoint)
-                for image in (linear_a, linear_b)]
-        return np.asarray(colour.delta_E(labs[0], labs[1], method="CIE 2000"), dtype=np.float64)
+    colour = colour_science()
+    space = colour.RGB_COLOURSPACES["sRGB"]
+    labs = [colour.XYZ_to_Lab(colour.RGB_to_XYZ(image, space, apply_cctf_decoding=False),
+                              space.whitepoint)
+            for image in (linear_a, linear_b)]
+    return np.asarray(colour.delta_E(labs[0], labs[1], method="CIE 2000"), dtype=np.float64)
 
 
 def compare_images(a, b) -> dict:
@@ -150,16 +147,14 @@ def read_image(path) -> np.ndarray:
     return image
 
 
-def _compare_read(path_a, path_b, a, b) -> dict:
+def compare_files(path_a, path_b, with_images: bool = False):
+    """`compare_images` of two EXR files (A the reference); with ``with_images`` also the two
+    images: (metrics, A, B)."""
+    a, b = read_image(path_a), read_image(path_b)
     if a.shape != b.shape:
         raise WhittedError(f"{path_a} ({_size(a)}) and {path_b} ({_size(b)}) differ in size")
-    return compare_images(a, b)
-
-
-def compare_files(path_a, path_b) -> dict:
-    """`compare_images` of two EXR files (A the reference)."""
-    a, b = read_image(path_a), read_image(path_b)
-    return _compare_read(path_a, path_b, a, b)
+    metrics = compare_images(a, b)
+    return (metrics, a, b) if with_images else metrics
 
 
 def heat_map(a, b) -> np.ndarray:
@@ -174,106 +169,29 @@ def heat_map(a, b) -> np.ndarray:
     return np.round(np.clip(colours, 0.0, 1.0) * 255.0).astype(np.uint8)
 
 
-def _check_map_path(path) -> Path:
+def check_map_path(path) -> Path:
+    """The --map path, checked (a .png in a writable folder) before any work."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise WhittedError(f"--map {path}: the heat map is written as PNG; name it *.png")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise WhittedError(f"--map {path}: folder '{folder}' does not exist")
-    if not os.access(folder, os.W_OK):
-        raise WhittedError(f"--map {path}: folder '{folder}' is not writable")
+    check_folder(path, f"--map {path}")
     return path
 
 
 def write_heat_map(path, a, b) -> Path:
-    """Write `heat_map(a, b)` to ``path`` (.png) under a temporary name, then rename it into place."""
-    from .images import encode_png
+    """Write `heat_map(a, b)` to ``path`` (.png), whole or not at all (`whitted.files`)."""
+    from .images import write_png
 
-    path = _check_map_path(path)
-    data = encode_png(heat_map(a, b))
-    fd, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        umask = os.umask(0o022)
-        os.umask(umask)
-        os.chmod(temp, 0o666 & ~umask)  # mkstemp makes it 0600; give it an ordinary file's mode
-        os.replace(temp, path)
-        temp = None
-    finally:
-        if temp is not None:
-            Path(temp).unlink(missing_ok=True)
+    path = check_map_path(path)
+    pixels = heat_map(a, b)
+    write_whole({path: lambda temp: write_png(temp, pixels)}, what=f"--map {path}")
     return path
 
 
-# ---- The command -------------------------------------------------------------------------------
-
-def add_parser(subparsers):
-    """Register ``compare`` on an argparse subparsers object; returns its parser."""
-    parser = subparsers.add_parser(
-        "compare", help="compare two EXR renders (FLIP, CIEDE2000, RMSE, ...)",
-        description="Compare two linear EXR images of one size: A is the reference, B the test.")
-    parser.add_argument("a", metavar="A.exr", help="reference image")
-    parser.add_argument("b", metavar="B.exr", help="image to compare with it")
-    parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
-    parser.add_argument("--map", metavar="OUT.png", help="write the per-pixel FLIP error as a heat-map PNG")
-    parser.add_argument("--max-flip", type=float, metavar="X",
-                        help="exit status 1 when the mean FLIP error exceeds X")
-    parser.add_argument("--max-de", type=float, metavar="X",
-                        help="exit status 1 when the mean CIEDE2000 difference exceeds X")
-    return parser
-
-
-def _limit(value, option: str):
-    if value is None:
-        return None
-    if not math.isfinite(value) or value < 0:
-        raise WhittedError(f"{option} {value}: must be a number >= 0")
-    return value
-
-
-def _format(key: str, value) -> str:
+def format_value(key: str, value) -> str:
+    """A metric as ``whitted compare`` prints it."""
     if key == "frac_over_0_01":
         return f"{value * 100:.3f} %"
     if key == "nonfinite":
         return str(value)
     return f"{value:.6g}"
-
-
-def run(args) -> int:
-    """``whitted compare``: print the metrics; 0, or 1 when a --max-* limit is exceeded."""
-    import sys
-
-    limits = {"flip_mean": ("--max-flip", _limit(getattr(args, "max_flip", None), "--max-flip")),
-              "de2000_mean": ("--max-de", _limit(getattr(args, "max_de", None), "--max-de"))}
-    map_path = _check_map_path(args.map) if getattr(args, "map", None) else None
-    a, b = read_image(args.a), read_image(args.b)
-    result = _compare_read(args.a, args.b, a, b)
-    metrics = {key: result[key] for key in METRICS}
-
-    exceeded = [f"{key} {metrics[key]:.6g} > {option} {limit:g}"
-                for key, (option, limit) in limits.items() if limit is not None and metrics[key] > limit]
-    if metrics["nonfinite"] and any(limit is not None for _, limit in limits.values()):
-        exceeded.append(f"nonfinite {metrics['nonfinite']}: NaN or infinite pixels")
-    if map_path is not None:
-        write_heat_map(map_path, a, b)
-
-    if getattr(args, "json", False):
-        report = {"a": str(args.a), "b": str(args.b), "width": int(a.shape[1]), "height": int(a.shape[0]),
-                  **metrics, "exceeded": exceeded}
-        if map_path is not None:
-            report["map"] = str(map_path)
-        print(json.dumps(report, indent=2))
-        for line in exceeded:
-            print(f"whitted: compare: exceeded: {line}", file=sys.stderr)
-    else:
-        print(f"A: {args.a}\nB: {args.b}\n{_size(a)} pixels")
-        width = max(len(label) for label in LABELS.values())
-        for key in METRICS:
-            print(f"  {LABELS[key]:<{width}}  {_format(key, metrics[key])}")
-        if map_path is not None:
-            print(f"wrote {map_path}")
-        for line in exceeded:
-            print(f"exceeded: {line}")
-    return 1 if exceeded else 0

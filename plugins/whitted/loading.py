@@ -2,8 +2,13 @@
 
 Resolution, samples per pixel and depth are scene parameters: a scene declares
 ``<default name="width" value="512"/>`` (and height, spp, max_depth) and uses ``$width``;
-the CLI's --size / --spp / --aa / --max-depth override those defaults. An override that the scene
-does not declare is an error, not silently ignored.
+the CLI's --size / --spp / --aa / --max-depth override those defaults (`whitted.scenefile`).
+
+Each parameter is checked in one place. Our plugins check their own when Mitsuba builds them
+(`whitted.params`: the message names the file, line, plugin and parameter). What Mitsuba's own
+plugins would take silently but cannot render is checked here, in one pass over the parsed file
+(`check_values`): a number that is NaN or not an integer where one is due, a sphere of radius 0,
+an index of refraction of 0, a film of 0 pixels, a transform that scales a shape to nothing.
 
 Mitsuba's own parse errors arrive as long multi-line RuntimeErrors; `load_scene` turns them into
 one `WhittedError` line naming the file, line and problem.
@@ -14,48 +19,22 @@ from __future__ import annotations
 import math
 import re
 import warnings
-import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
+from . import scenefile
 from .errors import WhittedError
 
-SCENE_VERSION = "3.0.0"
-
-
-def read_defaults(path: str | Path) -> dict[str, str]:
-    """The scene's top-level ``<default>`` parameters (name -> value); checks the file is a scene."""
-    path = Path(path)
-    if not path.is_file():
-        raise WhittedError(f"{path}: scene file not found")
-    try:
-        root = ElementTree.parse(path).getroot()
-    except ElementTree.ParseError as exc:
-        raise WhittedError(f"{path}: not a valid XML file ({exc})") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise WhittedError(f"{path}: cannot be read ({exc})") from None
-    if root.tag != "scene":
-        raise WhittedError(f"{path}: the root element is <{root.tag}>, not <scene>")
-    version = root.get("version")
-    if version is None:
-        raise WhittedError(f"{path}: <scene> has no version attribute (use version=\"{SCENE_VERSION}\")")
-    if not re.fullmatch(r"[23]\.\d+\.\d+", version):
-        raise WhittedError(f"{path}: scene version '{version}' is not supported (use {SCENE_VERSION})")
-    defaults = {}
-    for node in root.findall("default"):
-        name, value = node.get("name"), node.get("value")
-        if not name or value is None:
-            raise WhittedError(f"{path}: <default name=\"{name}\"> needs both a name and a value")
-        defaults[name] = value
-    return defaults
-
-
-# Parameters that must be positive / at least 1 / within [0, 1] wherever they appear as numbers.
-POSITIVE = {"radius", "int_ior", "ext_ior", "exponent", "scale"}
-AT_LEAST_ONE = {"width", "height", "sample_count", "max_depth"}
-UNIT_RANGE = {"transmittance", "reflectivity", "specular_transmittance"}
-NON_NEGATIVE_COLOURS = {"intensity", "diffuse_reflectance", "reflectance", "specular_reflectance",
-                        "ambient", "background", "color0", "color1"}
+# What Mitsuba's own plugins take silently but cannot render, by (plugin type, parameter).
+# Our plugins (phong, passthrough, planar, spheremap, checker3d, whitted) check their own.
+DIELECTRICS = ("dielectric", "thindielectric", "roughdielectric", "plastic", "roughplastic")
+SAMPLERS = ("independent", "stratified", "multijitter", "orthogonal", "ldsampler")
+POSITIVE = {("sphere", "radius")} | {(kind, name) for kind in DIELECTRICS for name in ("int_ior", "ext_ior")}
+AT_LEAST_ONE = {("hdrfilm", "width"), ("hdrfilm", "height")} | {(kind, "sample_count") for kind in SAMPLERS}
+UNIT_RANGE = {(kind, "specular_transmittance") for kind in ("dielectric", "thindielectric", "roughdielectric")}
+NON_NEGATIVE = {("point", "intensity"), ("diffuse", "reflectance"), ("conductor", "specular_reflectance"),
+                ("dielectric", "specular_reflectance"), ("thindielectric", "specular_reflectance")}
 VALUE_TAGS = {"float", "integer", "rgb", "point", "vector"}
+TRANSFORM_TAGS = {"translate", "rotate", "scale", "lookat", "matrix"}
 INT32_MAX = 2 ** 31 - 1
 
 
@@ -68,21 +47,8 @@ def _describe(node, parent) -> str:
     return f"{here} in <{parent.tag}{' ' + owner if owner else ''}>"
 
 
-def _numbers(node, values: dict[str, str]) -> list[float]:
-    """The numbers an element gives (value="a, b, c" or x/y/z), with $name substituted."""
-    def resolve(text: str) -> str:
-        for name, value in values.items():
-            text = text.replace(f"${name}", value)
-        return text
-
-    if node.get("value") is not None:
-        parts = resolve(node.get("value")).replace(",", " ").split()
-    else:
-        parts = [resolve(node.get(axis)) for axis in ("x", "y", "z") if node.get(axis) is not None]
-    return [float(part) for part in parts]
-
-
-TRANSFORM_TAGS = {"translate", "rotate", "scale", "lookat", "matrix"}
+def _numbers(texts: list[str]) -> list[float]:
+    return [float(part) for text in texts for part in text.replace(",", " ").split()]
 
 
 def _check_transform(path, node, parent, values: dict[str, str]) -> None:
@@ -91,10 +57,9 @@ def _check_transform(path, node, parent, values: dict[str, str]) -> None:
     where = f"{path}: <{node.tag}> in <transform name=\"{owner}\">"
     numbers = []
     for key, text in node.attrib.items():
-        for name, value in values.items():
-            text = text.replace(f"${name}", value)
+        text = scenefile.substitute(text, values)
         try:
-            numbers += [float(part) for part in text.replace(",", " ").split()]
+            numbers += _numbers([text])
         except ValueError:
             raise WhittedError(f"{where}: attribute {key}=\"{text}\" is not a number") from None
     if any(not math.isfinite(number) for number in numbers):
@@ -103,25 +68,28 @@ def _check_transform(path, node, parent, values: dict[str, str]) -> None:
         raise WhittedError(f"{where}: a scale of 0 flattens the shape to nothing, got {numbers}")
 
 
-def check_values(path: str | Path, values: dict[str, str]) -> None:
+def check_values(scene: scenefile.SceneFile, values: dict[str, str]) -> None:
     """Refuse numbers Mitsuba would take silently but cannot render: NaN, a radius of 0, ...
 
     ``values``: the scene's defaults with the overrides applied.
     """
-    root = ElementTree.parse(path).getroot()
+    path, root = scene.path, scene.root
     if root.find("sensor") is None:
         raise WhittedError(f"{path}: the scene has no <sensor> (a camera) to render from")
     parents = {child: parent for parent in root.iter() for child in parent}
     for node in root.iter():
+        parent = parents.get(node)
         if node.tag in TRANSFORM_TAGS:
-            _check_transform(path, node, parents.get(node), values)
+            _check_transform(path, node, parent, values)
             continue
         name = node.get("name")
-        if node.tag not in VALUE_TAGS or name is None or parents.get(node) is root and node.tag == "default":
+        if node.tag not in VALUE_TAGS or name is None:
             continue
-        where = f"{path}: {_describe(node, parents.get(node))}"
+        where = f"{path}: {_describe(node, parent)}"
+        texts = [node.get("value")] if node.get("value") is not None else [
+            node.get(axis) for axis in ("x", "y", "z") if node.get(axis) is not None]
         try:
-            numbers = _numbers(node, values)
+            numbers = _numbers([scenefile.substitute(text, values) for text in texts])
         except ValueError:
             raise WhittedError(f"{where}: not a number: '{node.get('value')}'") from None
         if any(not math.isfinite(number) for number in numbers):
@@ -130,24 +98,15 @@ def check_values(path: str | Path, values: dict[str, str]) -> None:
             raise WhittedError(f"{where}: must be an integer, got {numbers}")
         if node.tag == "integer" and any(abs(number) > INT32_MAX for number in numbers):
             raise WhittedError(f"{where}: {numbers[0]:.0f} does not fit in a 32-bit integer")
-        if name in POSITIVE and any(number <= 0 for number in numbers):
+        rule = (parent.get("type") if parent is not None else None, name)
+        if rule in POSITIVE and any(number <= 0 for number in numbers):
             raise WhittedError(f"{where}: must be > 0, got {numbers}")
-        if name in AT_LEAST_ONE and any(number < 1 for number in numbers):
+        if rule in AT_LEAST_ONE and any(number < 1 for number in numbers):
             raise WhittedError(f"{where}: must be at least 1, got {numbers}")
-        if name in UNIT_RANGE and any(number < 0 or number > 1 for number in numbers):
+        if rule in UNIT_RANGE and any(number < 0 or number > 1 for number in numbers):
             raise WhittedError(f"{where}: must lie in [0, 1], got {numbers}")
-        if name in NON_NEGATIVE_COLOURS and any(number < 0 for number in numbers):
+        if rule in NON_NEGATIVE and any(number < 0 for number in numbers):
             raise WhittedError(f"{where}: must not be negative, got {numbers}")
-
-
-def check_overrides(path: str | Path, overrides: dict[str, object]) -> dict[str, str]:
-    """Overrides as strings, each one checked against the scene's declared defaults."""
-    declared = read_defaults(path)
-    for name in overrides:
-        if name not in declared:
-            raise WhittedError(f"{path}: the scene has no <default name=\"{name}\"> to override "
-                               f"(declare it and use ${name} where it belongs)")
-    return {name: str(value) for name, value in overrides.items()}
 
 
 def mitsuba_message(error: Exception) -> str:
@@ -177,8 +136,9 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None, *,
 
     from .registry import is_plugin
 
-    values = check_overrides(path, overrides or {})
-    check_values(path, {**read_defaults(path), **values})
+    scene_file = scenefile.read(path)
+    check_values(scene_file, scene_file.values(overrides))
+    values = scene_file.overrides(overrides)
     try:
         # parallel=False: Mitsuba's parallel loader builds stock plugins on worker threads while
         # ours run Python; measured, about one load in 40 of a scene with both then failed inside

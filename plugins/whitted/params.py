@@ -34,7 +34,7 @@ def number(props, plugin: str, name: str, default: float, *, minimum: float | No
     if not math.isfinite(value):
         fail(plugin, name, f"must be finite, got {value}")
     if minimum is not None and (value <= minimum if exclusive else value < minimum):
-        fail(plugin, name, f"must be {'>' if exclusive else '>='} {minimum:g}, got {value:g}")
+        fail(plugin, name, f"must be {'>' if exclusive else 'at least'} {minimum:g}, got {value:g}")
     if maximum is not None and value > maximum:
         fail(plugin, name, f"must be <= {maximum:g}, got {value:g}")
     return value

@@ -64,14 +64,29 @@ def typical_distance(scene) -> float:
     return float(np.median(distances))
 
 
-def with_light_times(scene, factor: float) -> None:
-    """Scale every point light's intensity by ``factor`` (through mi.traverse / params.update)."""
-    import mitsuba as mi
+class scaled_lights:
+    """``with scaled_lights(scene) as scale: scale(f)`` sets every point light's intensity to
+    f times its own (through mi.traverse / params.update), and restores it however the block
+    ends."""
 
-    params = mi.traverse(scene)
-    for key in [k for k in params.keys() if k.endswith("intensity.value")]:
-        params[key] = params[key] * factor
-    params.update()
+    def __init__(self, scene):
+        import mitsuba as mi
+
+        self.params = mi.traverse(scene)
+        self.keys = [k for k in self.params.keys() if k.endswith("intensity.value")]
+        self.original = {key: type(self.params[key])(self.params[key]) for key in self.keys}
+
+    def __call__(self, factor: float) -> None:
+        for key in self.keys:
+            self.params[key] = self.original[key] * factor
+        self.params.update()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self(1.0)
+        return False
 
 
 def whitted_with(scene, **changes):
@@ -119,7 +134,8 @@ def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
 
     from .compare import compare_images
     from .loading import load_scene
-    from .render import load_integrator, size_overrides
+    from .render import size_overrides
+    from .stock import load_integrator
 
     whitted.register()
     scene = load_scene(scene_path, size_overrides(size))
@@ -136,12 +152,14 @@ def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
     results["brief"], results["brief_s"] = timed("the scene as it is (whitted)")
     d0 = typical_distance(scene)
     results["d0"] = d0
-    with_light_times(scene, d0 * d0)
-    matched = whitted_with(scene, falloff="inverse_square")
-    results["whitted"], results["whitted_s"] = timed("whitted with the 1/d^2 light", integrator=matched)
-    with_light_times(scene, math.pi)
-    results["path"], results["path_s"] = timed(f"{integrator} at {spp} spp", integrator=physical,
-                                               sensor=jittered_sensor(scene, spp))
+    with scaled_lights(scene) as scale:
+        scale(d0 * d0)
+        matched = whitted_with(scene, falloff="inverse_square")
+        results["whitted"], results["whitted_s"] = timed("whitted with the 1/d^2 light",
+                                                         integrator=matched)
+        scale(math.pi * d0 * d0)
+        results["path"], results["path_s"] = timed(f"{integrator} at {spp} spp", integrator=physical,
+                                                   sensor=jittered_sensor(scene, spp))
     metrics = compare_images(results["whitted"], results["path"])
     results["flip_map"] = metrics.pop("flip_map")
     results["metrics"] = metrics
@@ -189,25 +207,26 @@ def study_row(scene, width: int, height: int, spp: int, integrator: str = "path"
 
     from . import supersampling
     from .compare import compare_images
-    from .render import compile_seconds, kernel_history, load_integrator
+    from .stock import load_integrator
+    from .timing import compile_seconds, kernel_history
 
     whitted = scene.integrator()
     saved = (whitted.falloff, whitted.max_depth, whitted.min_weight)
     d0 = typical_distance(scene)
-    with_light_times(scene, d0 * d0)
-    try:
-        whitted.falloff, whitted.max_depth, whitted.min_weight = "inverse_square", 16, 0.0
-        truth = supersampling.render_uniform(scene, 16, width, height)
-        with_light_times(scene, math.pi)
-        physical = load_integrator(integrator)
+    physical = load_integrator(integrator)
+    with scaled_lights(scene) as scale:
+        try:
+            scale(d0 * d0)
+            whitted.falloff, whitted.max_depth, whitted.min_weight = "inverse_square", 16, 0.0
+            truth = supersampling.render_uniform(scene, 16, width, height)
+        finally:
+            whitted.falloff, whitted.max_depth, whitted.min_weight = saved
+        scale(math.pi * d0 * d0)
         sensor = jittered_sensor(scene, spp, (width, height))
         with kernel_history() as history:
             start = time.perf_counter()
             image = np.array(mi.render(scene, integrator=physical, sensor=sensor), dtype=np.float32)
             seconds = time.perf_counter() - start
-        metrics = compare_images(truth, image[..., :3])
-    finally:
-        with_light_times(scene, 1.0 / (math.pi * d0 * d0))
-        whitted.falloff, whitted.max_depth, whitted.min_weight = saved
+    metrics = compare_images(truth, image[..., :3])
     return {"time_s": seconds, "compile_s": compile_seconds(history.kernels), "d0": d0,
             "rays": {"camera": width * height * spp}, "metrics": metrics}

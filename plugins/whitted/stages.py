@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from .errors import WhittedError
+from .files import write_whole
 
 
 def stage_title(scene: Path) -> str:
@@ -82,10 +83,10 @@ def contact_sheet(images: list, titles: list[str], path: Path, columns: int = 4)
         axis.imshow(linear_to_srgb(np.asarray(image)), interpolation="nearest")
         axis.set_title(textwrap.fill(title, 46), fontsize=9)
     figure.tight_layout()
-    temp = path.with_name(f".{path.name}.tmp.png")
-    figure.savefig(temp, dpi=80)
-    plt.close(figure)
-    temp.replace(path)
+    try:
+        write_whole({path: lambda temp: figure.savefig(temp, dpi=80, format="png")})
+    finally:
+        plt.close(figure)
 
 
 def render_all(folder: Path, out: Path, *, size: str | None = None, variant: str | None = None,

@@ -70,6 +70,16 @@ class WhittedResponse:
                                transmit_dir=d, refracts=mi.Bool(False))
 
 
+def ask(function, si, ray, active):
+    """One virtual call of ``function(bsdf, si, active)`` over the BSDFs ``ray`` hit at ``si``
+    (in scalar variants a plain call; None at a miss, where si.bsdf() would crash)."""
+    if dr.is_jit_v(mi.Float):
+        return dr.dispatch(si.bsdf(ray), function, si, active)
+    if not active:
+        return None
+    return function(si.bsdf(ray), si, active)
+
+
 def is_ours(bsdf) -> bool:
     """A BSDF of this package (``phong``, ``passthrough``): it answers for itself."""
     return registry.is_plugin(bsdf, "phong", "passthrough")

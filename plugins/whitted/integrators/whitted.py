@@ -86,15 +86,16 @@ reverse-mode gradients (our BSDFs and textures are differentiable there).
 """
 
 import math
+from dataclasses import dataclass
 
 import drjit as dr
 import mitsuba as mi
 
 from .. import params
-from ..bsdfs.response import WhittedResponse, response_of, shadow_filter_of
+from ..bsdfs.response import WhittedResponse, ask, response_of, shadow_filter_of
 from ..effects import effects_of
+from ..raykinds import RAY_KINDS, RayKind
 
-RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
 MAX_DEPTH = 32  # pending branches are bits of one UInt32 mask, one per depth
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
@@ -102,58 +103,120 @@ SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction sho
 OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
 
 
+# ---- Masks and counters that read the same in the scalar and the JIT variants -------------------
+
+def is_jit() -> bool:
+    return dr.is_jit_v(mi.Float)
+
+
+def negate(mask):
+    """Logical not of a mask (a Python bool in scalar variants, where ~True is -2)."""
+    return ~mask if is_jit() else not mask
+
+
+def one_if(mask):
+    """1 where ``mask`` holds, else 0: a per-lane ray counter increment."""
+    return dr.select(mask, mi.UInt32(1), mi.UInt32(0))
+
+
+def full_width(value, width: int):
+    """``value`` widened to ``width`` lanes. Every variable of a loop's state must be: one of
+    width 1 (a literal, a ray's time) breaks the loop's derivatives (Dr.Jit 1.5)."""
+    if not is_jit():
+        return value
+    if isinstance(value, mi.Ray3f):
+        return mi.Ray3f(full_width(value.o, width), full_width(value.d, width),
+                        full_width(value.maxt, width), full_width(value.time, width), value.wavelengths)
+    zeros = dr.zeros(type(value), width)
+    return value | zeros if type(value) is mi.Bool else value + zeros
+
+
+# ---- Where secondary rays start ------------------------------------------------------------------
+
+def offset_origin(si, direction, floor: float):
+    """si.p moved off its surface along the geometric normal, to the side ``direction`` takes.
+
+    The move is RAY_EPSILON * (max|p| + floor), floor = 1e-3 of the scene's extent: in proportion
+    to the scene, so that a scene scaled by 1e-3 or 1e4 renders the same image. (Mitsuba's
+    spawn_ray moves by RAY_EPSILON * (1 + max|p|): its fixed 1 is 9e-5 world units at any scale,
+    a tenth of a 1e-3 sphere's radius: shadows and pass-through go wrong there.)
+    """
+    p = si.p
+    size = dr.maximum(dr.maximum(dr.abs(p.x), dr.abs(p.y)), dr.abs(p.z)) + floor
+    move = RAY_EPSILON * size
+    return p + si.n * dr.select(dr.dot(si.n, direction) >= 0, move, -move)
+
+
+def spawn(si, direction, floor: float):
+    """The ray leaving si along ``direction`` (see `offset_origin`), with si's time and wavelengths."""
+    return mi.Ray3f(offset_origin(si, direction, floor), direction, si.time, si.wavelengths)
+
+
+def spawn_to(si, target, floor: float):
+    """The segment from si to ``target``, stopping just short of it (a shadow ray)."""
+    origin = offset_origin(si, target - si.p, floor)
+    to_target = target - origin
+    distance = dr.norm(to_target)  # a unit direction: intersection tests lose float32 digits on long ones
+    return mi.Ray3f(origin, to_target / distance, distance * (1.0 - SHADOW_EPSILON), si.time,
+                    si.wavelengths)
+
+
+# ---- The loop states -----------------------------------------------------------------------------
+
+@dataclass
+class Branch:
+    """A child branch waiting in a pending slot."""
+    ray: mi.Ray3f            # where it goes (origin, direction, time, wavelengths)
+    throughput: mi.Color3f   # beta: the product of the branch weights from the camera
+
+
+@dataclass
+class TreeWalk:
+    """One lane's walk through its tree of branches, depth first (the main loop's state)."""
+    ray: mi.Ray3f            # the ray being followed
+    throughput: mi.Color3f   # beta of its branch
+    depth: mi.UInt32         # depth of the hit it will find (a camera ray's first hit: 1)
+    radiance: mi.Color3f     # L gathered so far
+    active: mi.Bool          # the lane still has a branch to follow
+    pending: list            # Branch per depth 1 .. max_depth - 1: the child kept for later
+    pending_mask: mi.UInt32  # bit k: pending[k] holds a child
+    rays: list               # mi.UInt32 per RayKind: rays cast so far
+
+
+@dataclass
+class ShadowWalk:
+    """A tinted shadow ray's walk toward its light through see-through surfaces."""
+    segment: mi.Ray3f           # the part of the way still to test
+    transmittance: mi.Color3f   # what the surfaces crossed so far let through
+    active: mi.Bool             # still walking toward the light
+    layers: mi.UInt32           # surfaces crossed
+    cast: mi.UInt32             # shadow rays cast
+    light: mi.Point3f           # where the light is
+
+
+def keep_pending(walk: TreeWalk, branch: Branch, keep) -> None:
+    """Store ``branch`` in the pending slot of the walk's depth, in lanes ``keep``."""
+    for k, slot in enumerate(walk.pending):
+        here = keep & (walk.depth == k + 1)
+        slot.ray = dr.select(here, branch.ray, slot.ray)
+        slot.throughput = dr.select(here, branch.throughput, slot.throughput)
+    walk.pending_mask = walk.pending_mask | dr.select(keep, mi.UInt32(1) << (walk.depth - 1), 0)
+
+
+def resume_deepest(walk: TreeWalk, resume) -> None:
+    """In lanes ``resume``, follow the deepest pending child instead, and free its slot."""
+    deepest = mi.UInt32(0)
+    for k, slot in enumerate(walk.pending):  # later (deeper) slots win
+        take = resume & (((walk.pending_mask >> k) & 1) != 0)
+        walk.ray = dr.select(take, slot.ray, walk.ray)
+        walk.throughput = dr.select(take, slot.throughput, walk.throughput)
+        walk.depth = dr.select(take, k + 2, walk.depth)
+        deepest = dr.select(take, k, deepest)
+    walk.pending_mask = dr.select(resume, walk.pending_mask & ~(mi.UInt32(1) << deepest),
+                                  walk.pending_mask)
+
+
 def define():
-    jit = dr.is_jit_v(mi.Float)
-
-    def ask(function, si, ray, active):
-        """One virtual call of ``function(bsdf, si, active)`` over the BSDFs hit by ``ray``."""
-        if jit:
-            return dr.dispatch(si.bsdf(ray), function, si, active)
-        if not active:  # scalar: no BSDF behind a miss (si.bsdf() would crash)
-            return None
-        return function(si.bsdf(ray), si, active)
-
-    def negate(mask):
-        """Logical not of a mask (a Python bool in scalar variants, where ~True is -2)."""
-        return ~mask if jit else not mask
-
-    def full_width(value, width):
-        """``value`` widened to ``width`` lanes. Every variable of a loop's state must be: one
-        of width 1 (a literal, a ray's time) breaks the loop's derivatives (Dr.Jit 1.5)."""
-        if not jit:
-            return value
-        zeros = dr.zeros(type(value), width)
-        return value | zeros if type(value) is mi.Bool else value + zeros
-
-    def one_if(mask):
-        """1 where ``mask`` holds, else 0: a per-lane ray counter increment."""
-        return dr.select(mask, mi.UInt32(1), mi.UInt32(0))
-
-    def leave(si, direction, floor):
-        """si.p moved off its surface along the geometric normal, to the side ``direction`` takes.
-
-        The move is RAY_EPSILON * (max|p| + floor), floor = 1e-3 of the scene's extent: in
-        proportion to the scene, so that a scene scaled by 1e-3 or 1e4 renders the same image.
-        (Mitsuba's spawn_ray moves by RAY_EPSILON * (1 + max|p|): its fixed 1 is 9e-5 world units
-        at any scale, a tenth of a 1e-3 sphere's radius: shadows and pass-through go wrong there.)
-        """
-        p = si.p
-        size = dr.maximum(dr.maximum(dr.abs(p.x), dr.abs(p.y)), dr.abs(p.z)) + floor
-        move = RAY_EPSILON * size
-        return p + si.n * dr.select(dr.dot(si.n, direction) >= 0, move, -move)
-
-    def spawn(si, direction, floor):
-        """The ray leaving si along ``direction`` (see `leave`)."""
-        return mi.Ray3f(leave(si, direction, floor), direction, si.time, si.wavelengths)
-
-    def spawn_to(si, target, floor):
-        """The segment from si to ``target``, stopping just short of it (a shadow ray)."""
-        origin = leave(si, target - si.p, floor)
-        to_target = target - origin
-        distance = dr.norm(to_target)  # a unit direction: intersection tests lose float32
-        return mi.Ray3f(origin, to_target / distance, distance * (1.0 - SHADOW_EPSILON),  # digits
-                        si.time, si.wavelengths)                                         # on long ones
-
     class Whitted(mi.SamplingIntegrator):
         __doc__ = __doc__
 
@@ -181,7 +244,7 @@ def define():
             samples = spp or sensor.sampler().sample_count()
             self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode,
                                       spp=samples)
-            self._counts = dr.zeros(mi.UInt32, len(RAY_KINDS)) if jit else [0] * len(RAY_KINDS)
+            self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
             self.offset_floor = OFFSET_FLOOR * max(0.0, extent)
@@ -206,49 +269,47 @@ def define():
             """Rays cast by kind during the last render."""
             if self._counts is None:
                 return {kind: 0 for kind in RAY_KINDS}
-            values = self._counts.numpy().tolist() if jit else self._counts
-            return {kind: int(value) for kind, value in zip(RAY_KINDS, values)}
+            values = self._counts.numpy().tolist() if is_jit() else self._counts
+            return {kind.key: int(values[kind]) for kind in RayKind}
 
         # ---- Shadow rays ----
-        def shadow_transmittance(self, scene, si, light_pos, active):
-            """(transmittance toward light_pos, shadow rays cast) for lanes ``active``."""
+        def shadow_transmittance(self, scene, si, light, active):
+            """(transmittance toward the point ``light``, shadow rays cast) for lanes ``active``."""
             floor = self.offset_floor
             if not self.effects.tinted_shadows:
-                blocked = scene.ray_test(spawn_to(si, light_pos, floor), active)
+                blocked = scene.ray_test(spawn_to(si, light, floor), active)
                 return dr.select(blocked, mi.Color3f(0.0), mi.Color3f(1.0)), one_if(active)
 
-            def cond(ray, transmittance, alive, layers, cast):
-                return alive
-
-            def body(ray, transmittance, alive, layers, cast):
-                hit_si = scene.ray_intersect(ray, alive)
-                cast += one_if(alive)
-                crossing = alive & hit_si.is_valid()
-                through = ask(shadow_filter_of, hit_si, ray, crossing)
+            def cross_one_surface(walk: ShadowWalk):
+                hit = scene.ray_intersect(walk.segment, walk.active)
+                walk.cast += one_if(walk.active)
+                crossing = walk.active & hit.is_valid()
+                through = ask(shadow_filter_of, hit, walk.segment, crossing)
                 if through is not None:
-                    transmittance = dr.select(crossing, transmittance * through, transmittance)
-                layers += one_if(crossing)
+                    walk.transmittance = dr.select(crossing, walk.transmittance * through,
+                                                   walk.transmittance)
+                walk.layers += one_if(crossing)
                 # Past MAX_SHADOW_LAYERS surfaces the light counts as blocked.
-                transmittance = dr.select(crossing & (layers >= MAX_SHADOW_LAYERS), 0.0, transmittance)
-                alive = crossing & dr.any(transmittance > 0)
-                ray = dr.select(alive, spawn_to(hit_si, light_pos, floor), ray)
-                return ray, transmittance, alive, layers, cast
+                walk.transmittance = dr.select(crossing & (walk.layers >= MAX_SHADOW_LAYERS), 0.0,
+                                               walk.transmittance)
+                walk.active = crossing & dr.any(walk.transmittance > 0)
+                walk.segment = dr.select(walk.active, spawn_to(hit, walk.light, floor), walk.segment)
+                return (walk,)
 
-            segment = spawn_to(si, light_pos, floor)
+            segment = spawn_to(si, light, floor)
             width = dr.width(segment.o)
-            segment.time = full_width(segment.time, width)
-            state = (segment,                              # shadow segment still to test
-                     full_width(mi.Color3f(1.0), width),   # what the crossed surfaces let through
-                     full_width(mi.Bool(active), width),   # still walking toward the light
-                     full_width(mi.UInt32(0), width),      # surfaces crossed
-                     full_width(mi.UInt32(0), width))      # shadow rays cast
-            _, transmittance, _, _, cast = dr.while_loop(
-                state, cond, body, labels=("ray", "transmittance", "alive", "layers", "cast"),
-                label="whitted_shadow")
-            return transmittance, cast
+            start = ShadowWalk(segment=full_width(segment, width),
+                               transmittance=full_width(mi.Color3f(1.0), width),
+                               active=full_width(mi.Bool(active), width),
+                               layers=full_width(mi.UInt32(0), width),
+                               cast=full_width(mi.UInt32(0), width),
+                               light=full_width(mi.Point3f(light), width))
+            (walk,) = dr.while_loop((start,), lambda walk: walk.active, cross_one_surface,
+                                    labels=("walk",), label="whitted_shadow")
+            return walk.transmittance, walk.cast
 
-        # ---- Local shading: ambient + point lights ----
-        def local_light(self, scene, si, response, active):
+        # ---- Direct light: ambient + point lights, each behind its shadow ray ----
+        def direct_light(self, scene, si, response, active):
             """(radiance of the local Phong term, shadow rays cast)."""
             fx = self.effects
             to_viewer = si.to_world(si.wi)
@@ -276,110 +337,90 @@ def define():
         # ---- The Whitted tree, depth first in one loop ----
         def sample(self, scene, sampler, ray, medium=None, active=True):
             fx = self.effects if self.effects is not None else self.prepare(scene)
-            slots = self.max_depth - 1  # pending children spawned at depths 1 .. max_depth - 1
-            spawn_transmitted = fx.refraction or fx.passthrough
+            transmits = fx.refraction or fx.passthrough
+            two_children = fx.reflection and transmits  # only then is a child ever kept pending
+            floor = self.offset_floor
 
-            def cond(ray, weight, depth, radiance, alive, pending, pending_mask, counts):
-                return alive
-
-            def body(ray, weight, depth, radiance, alive, pending, pending_mask, counts):
-                si = scene.ray_intersect(ray, alive)
-                hit = alive & si.is_valid()
+            def one_hit(walk: TreeWalk):
+                si = scene.ray_intersect(walk.ray, walk.active)
+                hit = walk.active & si.is_valid()
 
                 # ---- Rays that leave the scene ----
-                radiance += dr.select(alive & negate(hit), weight * mi.Color3f(self.background), 0.0)
+                walk.radiance += dr.select(walk.active & negate(hit),
+                                           walk.throughput * mi.Color3f(self.background), 0.0)
 
                 # ---- Ask the material (one virtual call) ----
-                response = ask(response_of, si, ray, hit)
+                response = ask(response_of, si, walk.ray, hit)
                 if response is None:  # scalar variant, a miss
                     response = WhittedResponse.none(si)
 
-                # ---- Local shading ----
+                # ---- Direct light ----
                 if fx.local:
                     shaded = hit & response.shaded
-                    local, shadow_rays = self.local_light(scene, si, response, shaded)
-                    radiance += dr.select(shaded, weight * local, 0.0)
-                    counts[1] += shadow_rays
+                    local, shadow_rays = self.direct_light(scene, si, response, shaded)
+                    walk.radiance += dr.select(shaded, walk.throughput * local, 0.0)
+                    walk.rays[RayKind.SHADOW] += shadow_rays
 
-                # ---- Children: mirror and transmitted branches ----
-                deeper = hit & (depth < self.max_depth)
-                reflected = dr.zeros(mi.Bool, dr.width(hit)) if jit else False
+                # ---- Children: the mirror and the transmitted branch ----
+                deeper = hit & (walk.depth < self.max_depth)
+                reflected = dr.zeros(mi.Bool, dr.width(hit)) if is_jit() else False
                 transmitted = reflected
                 if fx.reflection:
-                    reflect_weight = weight * response.reflect_weight
-                    reflected = deeper & dr.any(reflect_weight > self.min_weight)
-                    reflect_ray = spawn(si, response.reflect_dir, self.offset_floor)
-                    counts[2] += one_if(reflected)
-                if spawn_transmitted:
-                    transmit_weight = weight * response.transmit_weight
-                    transmitted = deeper & dr.any(transmit_weight > self.min_weight)
-                    transmit_ray = spawn(si, response.transmit_dir, self.offset_floor)
-                    counts[3] += one_if(transmitted & response.refracts)
-                    counts[4] += one_if(transmitted & negate(response.refracts))
+                    mirror = Branch(spawn(si, response.reflect_dir, floor),
+                                    walk.throughput * response.reflect_weight)
+                    reflected = deeper & dr.any(mirror.throughput > self.min_weight)
+                    walk.rays[RayKind.REFLECTED] += one_if(reflected)
+                if transmits:
+                    through = Branch(spawn(si, response.transmit_dir, floor),
+                                     walk.throughput * response.transmit_weight)
+                    transmitted = deeper & dr.any(through.throughput > self.min_weight)
+                    walk.rays[RayKind.REFRACTED] += one_if(transmitted & response.refracts)
+                    walk.rays[RayKind.PASSTHROUGH] += one_if(transmitted & negate(response.refracts))
 
-                # Follow the transmitted child; keep the mirror child pending if there are both.
-                if fx.reflection and spawn_transmitted:
-                    keep = reflected & transmitted
-                    for k in range(slots):
-                        here = keep & (depth == k + 1)
-                        pending[k] = dr.select(here, (reflect_ray.o, reflect_ray.d, reflect_weight),
-                                               pending[k])
-                    pending_mask = pending_mask | dr.select(keep, mi.UInt32(1) << (depth - 1), 0)
-                if spawn_transmitted:
-                    ray = dr.select(transmitted, transmit_ray, ray)
-                    weight = dr.select(transmitted, transmit_weight, weight)
+                # ---- Follow the transmitted child; keep the mirror child pending if both ----
+                if two_children:
+                    keep_pending(walk, mirror, reflected & transmitted)
+                if transmits:
+                    walk.ray = dr.select(transmitted, through.ray, walk.ray)
+                    walk.throughput = dr.select(transmitted, through.throughput, walk.throughput)
                 if fx.reflection:
                     follow = reflected & negate(transmitted)
-                    ray = dr.select(follow, reflect_ray, ray)
-                    weight = dr.select(follow, reflect_weight, weight)
+                    walk.ray = dr.select(follow, mirror.ray, walk.ray)
+                    walk.throughput = dr.select(follow, mirror.throughput, walk.throughput)
                 going_on = reflected | transmitted
-                depth = dr.select(going_on, depth + 1, depth)
+                walk.depth = dr.select(going_on, walk.depth + 1, walk.depth)
 
                 # ---- A branch ended: resume the deepest pending child ----
-                if fx.reflection and spawn_transmitted:
-                    resume = alive & negate(going_on) & (pending_mask != 0)
-                    top = mi.UInt32(0)
-                    for k in range(slots):  # later (deeper) slots win
-                        take = resume & (((pending_mask >> k) & 1) != 0)
-                        origin, direction, branch_weight = pending[k]
-                        ray = dr.select(take, mi.Ray3f(origin, direction), ray)
-                        weight = dr.select(take, branch_weight, weight)
-                        depth = dr.select(take, k + 2, depth)
-                        top = dr.select(take, k, top)
-                    pending_mask = dr.select(resume, pending_mask & ~(mi.UInt32(1) << top), pending_mask)
+                if two_children:
+                    resume = walk.active & negate(going_on) & (walk.pending_mask != 0)
+                    resume_deepest(walk, resume)
                     going_on |= resume
-                alive = going_on
-                return ray, weight, depth, radiance, alive, pending, pending_mask, counts
+                walk.active = going_on
+                return (walk,)
 
-            zero3 = mi.Vector3f(0.0)
-            state = (
-                mi.Ray3f(ray),                                   # the ray being followed
-                mi.Color3f(1.0),                                 # its weight from the camera
-                mi.UInt32(1),                                    # depth of the hit it will find
-                mi.Color3f(0.0),                                 # radiance gathered so far
-                mi.Bool(active),                                 # the lane still has work
-                [(mi.Point3f(zero3), zero3, mi.Color3f(0.0))     # pending child per depth:
-                 for _ in range(slots)],                         #   origin, direction, weight
-                mi.UInt32(0),                                    # bit k: pending slot k in use
-                [mi.UInt32(0) for _ in RAY_KINDS],               # rays cast, by kind
-            )
-            camera_rays = one_if(mi.Bool(active))
-            if jit:  # widen a literal mask to one counter per lane
-                camera_rays = dr.zeros(mi.UInt32, dr.width(ray.d.x)) + camera_rays
-            state[7][0] = camera_rays
-            result = dr.while_loop(state, cond, body, label="whitted",
-                                   labels=("ray", "weight", "depth", "radiance", "alive",
-                                           "pending", "pending_mask", "counts"))
-            radiance, counts = result[3], result[7]
+            width = dr.width(ray.d.x) if is_jit() else 1
+            slots = self.max_depth - 1 if two_children else 0  # children kept at depths 1 .. max_depth - 1
+            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Color3f(0.0), width))
+            rays = [full_width(mi.UInt32(0), width) for _ in RayKind]
+            rays[RayKind.CAMERA] = full_width(one_if(mi.Bool(active)), width)
+            start = TreeWalk(ray=full_width(mi.Ray3f(ray), width),
+                             throughput=full_width(mi.Color3f(1.0), width),
+                             depth=full_width(mi.UInt32(1), width),
+                             radiance=full_width(mi.Color3f(0.0), width),
+                             active=full_width(mi.Bool(active), width),
+                             pending=[Branch(empty.ray, empty.throughput) for _ in range(slots)],
+                             pending_mask=full_width(mi.UInt32(0), width),
+                             rays=rays)
+            (walk,) = dr.while_loop((start,), lambda walk: walk.active, one_hit,
+                                    labels=("walk",), label="whitted")
 
             # ---- Ray statistics (per-lane counters summed once) ----
-            if jit:
-                for kind, count in enumerate(counts):
-                    dr.scatter_reduce(dr.ReduceOp.Add, self._counts, count, mi.UInt32(kind))
-            else:
-                for kind, count in enumerate(counts):
-                    self._counts[kind] += int(count)
-            return radiance, mi.Bool(True), []
+            for kind in RayKind:
+                if is_jit():
+                    dr.scatter_reduce(dr.ReduceOp.Add, self._counts, walk.rays[kind], mi.UInt32(int(kind)))
+                else:
+                    self._counts[kind] += int(walk.rays[kind])
+            return walk.radiance, mi.Bool(True), []
 
         def aov_names(self):
             return []

@@ -21,7 +21,8 @@ Textures (bitmap, planar, checker3d, spheremap) are looked up as Mitsuba's bitma
     result = render("scene.xml", {"spp": "16"})
     result.image  # (H, W, 3) float64 linear RGB, row 0 = top;  result.rays, result.seconds
 
-Imports only numpy, the standard library, `whitted.errors` and `whitted.images`.
+Imports only numpy, the standard library and the Mitsuba-free modules `whitted.errors`,
+`whitted.images`, `whitted.raykinds` and `whitted.scenefile`.
 """
 
 from __future__ import annotations
@@ -31,8 +32,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scene import Scene, load_scene
-from .trace import RAY_KINDS, Tracer
+from ..raykinds import RAY_KINDS
+from .model import Scene
+from .reader import load_scene
+from .trace import Tracer
 
 __all__ = ["RAY_KINDS", "Result", "Scene", "load_scene", "render", "render_scene"]
 

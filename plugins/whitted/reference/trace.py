@@ -13,9 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scene import Conductor, Dielectric, Passthrough, Phong, Scene
-
-RAY_KINDS = ("camera", "shadow", "reflected", "refracted", "passthrough")
+from ..raykinds import RAY_KINDS
+from .model import Conductor, Dielectric, Passthrough, Phong, Scene
 BATCH = 1 << 18  # rays per batch: bounds memory at a few hundred MB
 MAX_SHADOW_LAYERS = 16  # a tinted shadow ray passes through at most this many surfaces
 # Spawned rays start a little way along their own direction, so they do not hit the surface they

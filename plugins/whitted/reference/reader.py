@@ -1,7 +1,8 @@
-"""Read a Mitsuba 3 XML scene into plain dataclasses for the reference tracer.
+"""Read a Mitsuba 3 XML scene into the reference tracer's dataclasses (`whitted.reference.model`).
 
-Its own small reader (xml.etree), independent of Mitsuba's: it accepts only what the Whitted model
-of `whitted.reference` defines and raises `WhittedError` for anything else, with one line naming the
+Its own small reader (xml.etree through `whitted.scenefile`, the parse and the ``$name`` defaults
+shared with the Mitsuba side), independent of Mitsuba's: it accepts only what the Whitted model of
+`whitted.reference` defines and raises `WhittedError` for anything else, with one line naming the
 file, the element and what is wrong, so the reference never quietly renders a different scene.
 
 Transforms are 4x4 float64 matrices composed in Mitsuba's order: each element of a <transform> is
@@ -12,14 +13,16 @@ from __future__ import annotations
 
 import math
 import re
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .. import scenefile
 from ..errors import WhittedError
-from ..images import read_png, read_texture
+from ..images import read_texture
+from .model import (Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene,
+                    Shape)
+from .textures import Bitmap, Checker3d, Constant, Planar, Spheremap
 
 IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
     "vacuum": 1.0, "helium": 1.000036, "hydrogen": 1.000132, "air": 1.000277,
@@ -30,174 +33,6 @@ IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
     "amber": 1.55, "pet": 1.575, "diamond": 2.419,
 }
 AXES = {"x": 0, "y": 1, "z": 2}
-
-
-# ---- The scene, as the tracer sees it ----------------------------------------------------------
-
-@dataclass
-class Constant:
-    value: np.ndarray  # (3,)
-
-    def eval(self, hit):
-        return np.broadcast_to(self.value, (len(hit.p), 3))
-
-
-@dataclass
-class Bitmap:
-    """An image looked up as Mitsuba's `bitmap` does: uv (0, 0) is the top-left corner of the file."""
-    image: np.ndarray  # (H, W, 3) linear, row 0 = top row of the file
-    filter_type: str = "bilinear"
-    wrap_mode: str = "repeat"
-
-    def _wrap(self, i, size):
-        if self.wrap_mode == "clamp":
-            return np.clip(i, 0, size - 1)
-        if self.wrap_mode == "mirror":  # ... 2 1 0 | 0 1 2 ... size-1 | size-1 ...
-            m = np.mod(i, 2 * size)
-            return np.where(m < size, m, 2 * size - 1 - m)
-        return np.mod(i, size)
-
-    def lookup(self, u, v):
-        h, w, _ = self.image.shape
-        if self.filter_type == "nearest":
-            x = self._wrap(np.floor(u * w).astype(np.int64), w)
-            y = self._wrap(np.floor(v * h).astype(np.int64), h)
-            return self.image[y, x]
-        x, y = u * w - 0.5, v * h - 0.5  # texel centres sit at half-integers
-        x0, y0 = np.floor(x), np.floor(y)
-        fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-        x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
-        xa, xb = self._wrap(x0, w), self._wrap(x0 + 1, w)
-        ya, yb = self._wrap(y0, h), self._wrap(y0 + 1, h)
-        img = self.image
-        return ((1 - fy) * ((1 - fx) * img[ya, xa] + fx * img[ya, xb])
-                + fy * ((1 - fx) * img[yb, xa] + fx * img[yb, xb]))
-
-    def eval(self, hit):  # at the shape's own uv (rectangle or sphere only)
-        return self.lookup(hit.uv[:, 0], hit.uv[:, 1])
-
-
-@dataclass
-class Planar:
-    """World-space projection: s, t from two coordinates; the image at uv = (s, 1 - t)."""
-    a: int
-    b: int
-    lo: tuple[float, float]
-    hi: tuple[float, float]
-    image: Bitmap
-
-    def eval(self, hit):
-        s = (hit.p[:, self.a] - self.lo[0]) / (self.hi[0] - self.lo[0])
-        t = (hit.p[:, self.b] - self.lo[1]) / (self.hi[1] - self.lo[1])
-        return self.image.lookup(s, 1.0 - t)
-
-
-@dataclass
-class Checker3d:
-    """Cells of size `scale` in two world axes; the parity of the summed cell indices picks the colour."""
-    color0: np.ndarray
-    color1: np.ndarray
-    a: int
-    b: int
-    scale: float
-    rounding: str  # "trunc" (toward zero, like C's int()) or "floor"
-
-    def eval(self, hit):
-        cell = np.trunc if self.rounding == "trunc" else np.floor
-        i = cell(hit.p[:, self.a] / self.scale) + cell(hit.p[:, self.b] / self.scale)
-        odd = (np.mod(i, 2.0) == 1.0)[:, None]
-        return np.where(odd, self.color1, self.color0)
-
-
-@dataclass
-class Spheremap:
-    """The image indexed by the outward shading normal: s, t = asin(n.x)/pi + 1/2, asin(n.y)/pi + 1/2."""
-    image: Bitmap
-
-    def eval(self, hit):
-        s = np.arcsin(np.clip(hit.ns[:, 0], -1.0, 1.0)) / np.pi + 0.5
-        t = np.arcsin(np.clip(hit.ns[:, 1], -1.0, 1.0)) / np.pi + 0.5
-        return self.image.lookup(s, 1.0 - t)
-
-
-@dataclass(eq=False)
-class Phong:  # also `diffuse`: kd = reflectance, ks = 0, reflectivity = 0
-    kd: object  # texture
-    ks: np.ndarray
-    exponent: float
-    reflectivity: np.ndarray
-
-
-@dataclass(eq=False)
-class Conductor:  # a perfect mirror
-    specular_reflectance: np.ndarray
-
-
-@dataclass(eq=False)
-class Dielectric:
-    eta: float  # int_ior / ext_ior
-    specular_reflectance: np.ndarray
-    specular_transmittance: np.ndarray
-    thin: bool
-
-
-@dataclass(eq=False)
-class Passthrough:
-    transmittance: object  # texture
-    nested: Phong
-
-
-@dataclass
-class Shape:
-    kind: str  # "sphere" | "rectangle" | "cube"
-    to_world: np.ndarray  # 4x4; a sphere's includes its center and radius (unit sphere -> world)
-    flip_normals: bool
-    bsdf: object
-    name: str  # for messages
-
-    def __post_init__(self):
-        self.inverse = np.linalg.inv(self.to_world)
-        self.normal_matrix = self.inverse[:3, :3].T  # normals transform by the inverse transpose
-        self.center = self.to_world[:3, 3]
-        self.radius = float(np.linalg.norm(self.to_world[:3, 0]))
-
-
-@dataclass
-class PointLight:
-    position: np.ndarray
-    intensity: np.ndarray
-
-
-@dataclass
-class Integrator:
-    max_depth: int = 6
-    ambient: np.ndarray = field(default_factory=lambda: np.full(3, 0.2))
-    falloff: str = "none"
-    shadows: bool = True
-    shadow_mode: str = "tinted"
-    background: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    min_weight: float = 0.0
-
-
-@dataclass
-class Camera:
-    to_world: np.ndarray  # 4x4 rigid; camera looks down +z, image left = +x, image top = +y
-    fov_x: float  # horizontal field of view, degrees (fov_axis already applied)
-    near_clip: float
-    far_clip: float
-    width: int
-    height: int
-    spp_side: int  # n: n x n samples per pixel at the sub-cell centres
-
-
-@dataclass
-class Scene:
-    path: Path
-    integrator: Integrator
-    camera: Camera
-    shapes: list[Shape]
-    lights: list[PointLight]
-
 
 # ---- Transforms --------------------------------------------------------------------------------
 
@@ -485,12 +320,10 @@ class Reader:
         path = path if path.is_absolute() else self.path.parent / path
         if not path.is_file():
             self.fail(elem, f"texture file '{path}' not found")
-        if raw and path.suffix.lower() == ".png":  # raw: the 8-bit values as they are, no sRGB decode
-            px = read_png(path)
-            image = (px[..., :3] if px.shape[2] >= 3 else np.repeat(px[..., :1], 3, axis=2)) / 255.0
-        else:
-            image = read_texture(path)
-        return Bitmap(np.asarray(image, np.float64))
+        try:  # raw: the stored values as they are, no sRGB decode
+            return Bitmap(read_texture(path, raw=raw))
+        except WhittedError as exc:
+            self.fail(elem, str(exc))
 
     def bsdf(self, elem):
         if elem in self.cache:
@@ -644,15 +477,11 @@ class Reader:
 
     # -- the file --
     def read(self) -> Scene:
-        try:
-            root = ET.parse(self.path).getroot()
-        except FileNotFoundError:
-            raise WhittedError(f"{self.path}: scene file not found") from None
-        except (ET.ParseError, OSError) as exc:
-            raise WhittedError(f"{self.path}: not a readable XML file ({exc})") from None
-        if root.tag != "scene" or not (root.get("version") or "").startswith("3."):
+        scene_file = scenefile.read(self.path)
+        root = scene_file.root
+        if not root.get("version").startswith("3."):
             self.fail(root, "the root must be <scene version=\"3.x.y\"> (Mitsuba 3 format)")
-        self.substitute(root)
+        self.substitute(root, scene_file.values(self.overrides))
         children = [c for c in root if c.tag != "default"]
         self.ids = {c.get("id"): c for c in children if c.tag in ("bsdf", "texture") and c.get("id")}
         integrators = [self.integrator(c) for c in children if c.tag == "integrator"]
@@ -670,28 +499,15 @@ class Reader:
             self.fail(root, "needs exactly one <integrator type=\"whitted\"> and one <sensor>")
         return Scene(self.path, integrators[0], sensors[0], shapes, lights)
 
-    def substitute(self, root):
-        """Collect <default name value> and replace $name in every attribute value."""
-        values = {}
-        for d in root.iter("default"):
-            if d not in list(root) or not d.get("name") or d.get("value") is None:
-                self.fail(d, "a <default> needs name and value and must be at the top level")
-            values[d.get("name")] = d.get("value")
-        for name, value in self.overrides.items():
-            if name not in values:
-                raise WhittedError(f"{self.path}: override '{name}': the scene has no "
-                                   f"<default name=\"{name}\">")
-            values[name] = str(value)
-
-        def replace(match, elem):
-            if match.group(1) not in values:
-                self.fail(elem, f"'${match.group(1)}' has no <default>")
-            return values[match.group(1)]
-
+    def substitute(self, root, values: dict[str, str]):
+        """Replace $name in every attribute value by its <default> (or override)."""
         for elem in root.iter():
             if elem.tag != "default":
+                def missing(name, elem=elem):
+                    self.fail(elem, f"'${name}' has no <default>")
+
                 for key, text in elem.attrib.items():
-                    elem.set(key, re.sub(r"\$([A-Za-z_]\w*)", lambda m: replace(m, elem), text))
+                    elem.set(key, scenefile.substitute(text, values, missing))
 
 
 def uses_shape_uv(bsdf) -> bool:

@@ -1,0 +1,61 @@
+"""Progress of a long command on stderr: a bar on a terminal (tqdm), plain lines in a log.
+
+A log that is not a terminal gets one line a step, ``whitted: study 3/35 (2.1 s): aa = 2``,
+never a carriage return; a terminal gets tqdm's bar. ``Progress(total, ..., enabled=False)``
+shows nothing (library use, tests).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+
+class Progress:
+    """Steps of a task: ``step(label)`` after each; ``close()`` (or ``with``) at the end."""
+
+    def __init__(self, total: int, task: str, stream=None, enabled: bool = True):
+        self.total, self.task, self.done = total, task, 0
+        self.stream = stream if stream is not None else sys.stderr
+        self.enabled = enabled
+        self.start = time.perf_counter()
+        self.bar = None
+        if enabled and _is_terminal(self.stream):
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc=task, file=self.stream, leave=False,
+                            bar_format="{desc} {bar} {n_fmt}/{total_fmt} [{elapsed}] {postfix}")
+
+    def show(self, label: str) -> None:
+        """What is being done now (a terminal's bar shows it; a log waits for the step)."""
+        if self.bar is not None:
+            self.bar.set_postfix_str(label)
+
+    def step(self, label: str) -> None:
+        self.done += 1
+        if self.bar is not None:
+            self.bar.set_postfix_str(label, refresh=False)
+            self.bar.update(1)
+        elif self.enabled:
+            elapsed = time.perf_counter() - self.start
+            print(f"whitted: {self.task} {self.done}/{self.total} ({elapsed:.1f} s): {label}",
+                  file=self.stream, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+        return False
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False

@@ -1,0 +1,162 @@
+"""The study's four files: study.json (one row per run), study.csv, study.md and study.png."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+from ..files import write_whole
+from ..raykinds import RAY_KINDS
+from .plan import ADAPTIVE_N, RECURSE_FACTOR, SWEEPS, TRUTH
+from .runs import METRICS
+
+COLUMNS = ("knob", "value", "n", "max_depth", "min_weight", "width", "height", "refined",
+           "time_s", "compile_s", "rays", *METRICS, *(f"rays_{kind}" for kind in RAY_KINDS))
+
+
+def pareto(rows: list[dict], metric: str = "flip") -> list[dict]:
+    """The rows no other row beats in both time and error (ties kept), fastest first (the
+    physical model's row has a truth of its own and is left out)."""
+    scored = sorted((r for r in rows if r[metric] is not None and r.get("knob") != "physical"),
+                    key=lambda r: (r["time_s"], r[metric]))
+    front, best = [], math.inf
+    for row in scored:
+        if row[metric] < best:
+            front.append(row)
+            best = row[metric]
+    return front
+
+
+def adaptive_saving(rows: list[dict]) -> dict | None:
+    """The cheapest adaptive run at most as wrong (FLIP) as uniform n x n, and its share of the time."""
+    uniform = [r for r in rows if r["knob"] == "aa" and r["n"] == ADAPTIVE_N]
+    if not uniform:
+        return None
+    target = uniform[0]
+    good = [r for r in rows if r["knob"] in ("adaptive", "recursive") and r["flip"] <= target["flip"]]
+    if not good:
+        return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"], "adaptive": None}
+    best = min(good, key=lambda r: r["time_s"])
+    return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"],
+            "knob": best["knob"], "adaptive": best["value"], "adaptive_time_s": best["time_s"], "adaptive_flip": best["flip"],
+            "share": best["time_s"] / target["time_s"], "refined": best["refined"],
+            "pixels": best["width"] * best["height"]}
+
+
+def describe_adaptive(saving: dict) -> str:
+    second = (f", recursing above {RECURSE_FACTOR * saving['adaptive']:g}"
+              if saving["knob"] == "recursive" else "")
+    return f"Adaptive {ADAPTIVE_N}x{ADAPTIVE_N} at T = {saving['adaptive']:g}{second}"
+
+
+def _cell(value, key: str) -> str:
+    if value is None:
+        return "–"
+    if key in ("time_s", "compile_s"):
+        return f"{value:.3f}"
+    if key == "value":
+        return f"{value:g}"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def markdown(report: dict) -> str:
+    rows = report["runs"]
+    keys = ("knob", "value", "time_s", "compile_s", "rays", "refined", *METRICS)
+    lines = [f"# Accuracy against time: {report['scene']}",
+             "",
+             f"{report['width']}x{report['height']}, {report['variant']}, median of {report['repeat']} "
+             f"warm renders; truth: {TRUTH['n']}x{TRUTH['n']} rays per pixel, max_depth "
+             f"{TRUTH['max_depth']}, min_weight 0 ({report['truth']['time_s']:.2f} s). Defaults of the "
+             f"scene: n {report['base']['n']}, max_depth {report['base']['max_depth']}, "
+             f"min_weight {report['base']['min_weight']:g}.", ""]
+    check = report.get("check")
+    if check:
+        lines += [f"Truth checked against the reference engine at {check['width']}x{check['height']}: "
+                  f"FLIP {check['flip']:.4g}, ΔE2000 mean {check['de2000_mean']:.4g}, mean |diff| "
+                  f"{check['mean_abs']:.3g}.", ""]
+    lines.append("| " + " | ".join(keys) + " |")
+    lines.append("|" + "---|" * len(keys))
+    front = {(r["knob"], r["value"]) for r in pareto(rows)}
+    for row in rows:
+        mark = " *" if (row["knob"], row["value"]) in front else ""
+        lines.append("| " + " | ".join(_cell(row[key], key) + (mark if key == "value" else "")
+                                       for key in keys) + " |")
+    lines += ["", "\\* on the Pareto front of FLIP against time."]
+    physical = [r for r in rows if r["knob"] == "physical"]
+    if physical:
+        r = physical[0]
+        lines += ["", f"The physical row is what Whitted's model leaves out (`whitted.physical`): Mitsuba's "
+                      f"path tracer at {r['n']} jittered samples per pixel against a truth of its own, the "
+                      f"whitted integrator at the truth's settings with the same light (falloff 1/d², the "
+                      f"light times d0², and π d0² for the path tracer, d0 the median light distance of "
+                      f"what the camera sees). Its error is the model's, not a knob's: indirect light "
+                      f"against ambient, the glass's black shadow and the highlights' normalisation."]
+    saving = adaptive_saving(rows)
+    if saving:
+        lines.append("")
+        if saving["adaptive"] is None:
+            lines.append(f"No adaptive threshold reached the FLIP of uniform {ADAPTIVE_N}x{ADAPTIVE_N} "
+                         f"({saving['uniform_flip']:.4g}).")
+        else:
+            lines.append(f"{describe_adaptive(saving)} reaches the FLIP "
+                         f"of uniform {ADAPTIVE_N}x{ADAPTIVE_N} ({saving['adaptive_flip']:.4g} <= "
+                         f"{saving['uniform_flip']:.4g}) in {100 * saving['share']:.0f} % of its time "
+                         f"({saving['adaptive_time_s']:.3f} s against {saving['uniform_time_s']:.3f} s), "
+                         f"refining {saving['refined']} of {saving['pixels']} pixels.")
+    return "\n".join(lines) + "\n"
+
+
+def plot(report: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [r for r in report["runs"] if r["flip"] is not None and r["knob"] != "physical"]
+    figure, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    for ax, metric, label in ((axes[0], "flip", "FLIP mean"), (axes[1], "de2000_mean", "ΔE2000 mean")):
+        for knob in SWEEPS:
+            series = [r for r in rows if r["knob"] == knob]
+            if not series:
+                continue
+            ax.plot([r["time_s"] for r in series], [max(r[metric], 1e-6) for r in series],
+                    marker="o", label=knob)
+            for r in series:
+                ax.annotate(f"{r['value']:g}", (r["time_s"], max(r[metric], 1e-6)), fontsize=7,
+                            xytext=(3, 3), textcoords="offset points")
+        front = pareto(rows, metric)
+        ax.plot([r["time_s"] for r in front], [max(r[metric], 1e-6) for r in front], color="black",
+                linestyle="--", linewidth=1, marker="s", markerfacecolor="none", markersize=10,
+                label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("warm render time (s)")
+        ax.set_ylabel(f"{label} against the truth")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    figure.suptitle(f"{Path(report['scene']).name} at {report['width']}x{report['height']}: "
+                    f"error against time, each knob alone")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110, format="png")  # the name may be a temporary one
+    plt.close(figure)
+
+
+def write_files(report: dict, out: Path) -> list[Path]:
+    """study.json, study.csv, study.md and study.png in ``out``, all written whole (`whitted.files`)."""
+    def write_csv(path: Path) -> None:
+        with path.open("w", newline="") as stream:
+            writer = csv.DictWriter(stream, fieldnames=COLUMNS)
+            writer.writeheader()
+            for row in report["runs"]:
+                writer.writerow({key: ("" if row[key] is None else row[key]) for key in COLUMNS})
+
+    return write_whole({
+        out / "study.json": lambda path: path.write_text(json.dumps(report, indent=2) + "\n"),
+        out / "study.csv": write_csv,
+        out / "study.md": lambda path: path.write_text(markdown(report)),
+        out / "study.png": lambda path: plot(report, path),
+    }, what=str(out))

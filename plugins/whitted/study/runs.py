@@ -1,0 +1,116 @@
+"""Rendering one `Setting` of the study: timed, warm, and measured against the truth."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import WhittedError
+from ..raykinds import RAY_KINDS
+from .plan import CHECK_SIDE, TRUTH, Setting
+
+METRICS = ("flip", "de2000_mean", "de2000_p99", "rmse")
+
+
+@dataclass
+class Run:
+    knob: str
+    value: float
+    setting: Setting
+    time_s: float
+    compile_s: float
+    rays: dict
+    refined: int | None
+    metrics: dict = field(default_factory=dict)  # empty for the cost-only runs
+
+    def row(self) -> dict:
+        s = self.setting
+        row = {"knob": self.knob, "value": self.value, "n": s.n, "max_depth": s.max_depth,
+               "min_weight": s.min_weight, "width": s.width, "height": s.height,
+               "refined": self.refined, "time_s": self.time_s, "compile_s": self.compile_s,
+               "rays": sum(self.rays.values())}
+        row.update({key: self.metrics.get(key) for key in METRICS})
+        row.update({f"rays_{kind}": self.rays.get(kind, 0) for kind in RAY_KINDS})
+        return row
+
+
+class Renderer:
+    """Renders the loaded scene at any `Setting`, timing each render."""
+
+    def __init__(self, scene):
+        import drjit as dr
+        import mitsuba as mi
+
+        self.scene = scene
+        from ..registry import is_plugin
+
+        self.integrator = scene.integrator()
+        if not is_plugin(self.integrator, "whitted"):
+            raise WhittedError("the study needs the scene's integrator to be 'whitted'")
+        self.jit = dr.is_jit_v(mi.Float)
+
+    def render(self, setting: Setting):
+        """(image, seconds, compile seconds, rays, refined pixels) of one render."""
+        from .. import supersampling
+        from ..timing import compile_seconds, kernel_history
+
+        self.integrator.max_depth = setting.max_depth
+        self.integrator.min_weight = setting.min_weight
+        refined = None
+        with kernel_history() as history:
+            start = time.perf_counter()
+            if setting.adaptive is None:
+                image = supersampling.render_uniform(self.scene, setting.n, setting.width, setting.height)
+            else:
+                result = supersampling.render_adaptive(self.scene, setting.adaptive, setting.n,
+                                                       setting.width, setting.height, setting.recurse)
+                image, refined = result.image, result.refined
+            seconds = time.perf_counter() - start
+        return image, seconds, compile_seconds(history.kernels), self.integrator.ray_counts(), refined
+
+    def timed(self, knob, value, setting: Setting, repeat: int, truth=None) -> tuple[Run, np.ndarray]:
+        """The first (compiling) render, then ``repeat`` warm ones; metrics against ``truth``."""
+        image, first_s, compile_s, rays, refined = self.render(setting)
+        warm = [self.render(setting)[1] for _ in range(repeat)]
+        run = Run(knob, value, setting, statistics.median(warm) if warm else first_s,
+                  compile_s, rays, refined)
+        if truth is not None:
+            run.metrics = error_metrics(truth, image)
+        return run, image
+
+
+def metrics_row(metrics: dict) -> dict:
+    """The study's four error columns from `whitted.compare.compare_images`'s metrics."""
+    return {"flip": metrics["flip_mean"], "de2000_mean": metrics["de2000_mean"],
+            "de2000_p99": metrics["de2000_p99"], "rmse": metrics["rmse"]}
+
+
+def error_metrics(truth: np.ndarray, image: np.ndarray) -> dict:
+    from ..compare import compare_images
+
+    return metrics_row(compare_images(truth, image))
+
+
+def check_truth(scene_path, renderer: Renderer, film: tuple[int, int], side: int = CHECK_SIDE) -> dict:
+    """The truth's settings at a small size, Mitsuba against the reference engine: the metrics."""
+    from .. import reference
+
+    scale = side / max(film)
+    width, height = max(1, round(film[0] * scale)), max(1, round(film[1] * scale))
+    setting = Setting(TRUTH["n"], TRUTH["max_depth"], TRUTH["min_weight"], width, height)
+    image = renderer.render(setting)[0]
+    ref_scene = reference.load_scene(scene_path)
+    ref_scene.camera.width, ref_scene.camera.height = width, height
+    ref_scene.camera.spp_side = TRUTH["n"]
+    ref_scene.integrator.max_depth = TRUTH["max_depth"]
+    ref_scene.integrator.min_weight = TRUTH["min_weight"]
+    truth = reference.render_scene(ref_scene).image
+    from ..compare import compare_images
+
+    metrics = compare_images(truth, image)
+    return {"width": width, "height": height, "flip": metrics["flip_mean"],
+            "de2000_mean": metrics["de2000_mean"], "mean_abs": metrics["mean_abs"],
+            "max_abs": metrics["max_abs"]}
