@@ -235,3 +235,62 @@ def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study)
     assert row["value"] == 16 and row["rays"] == 24 * 24 * 16
     assert 0 < row["flip"] < 1 and row["de2000_mean"] > 0  # the models differ, measurably
     assert row not in study.pareto(report["runs"])
+
+
+def test_adaptive_renders_with_the_integrator_named_on_the_command_line(llvm):
+    """--integrator whitted:shadows=false with --adaptive: the shadowless integrator renders (it
+    used to be the scene's own, shadows and all), and its rays are counted."""
+    from whitted.render import render_file
+
+    stage = SCENES / "stages" / "04_shadows.xml"
+    uniform, _ = render_file(stage, size="24x24", spp=1, integrator="whitted:shadows=false")
+    adaptive, stats = render_file(stage, size="24x24", adaptive=1.0, integrator="whitted:shadows=false")
+    assert np.abs(adaptive - uniform).max() < 1e-6  # T >= 1: one ray per pixel, the same rays
+    assert stats.rays["camera"] == 24 * 24 and stats.rays["shadow"] == 0
+    shadowed, _ = render_file(stage, size="24x24", adaptive=1.0)
+    assert np.abs(shadowed - uniform).max() > 0.05
+
+
+def test_kernel_history_is_off_after_a_render_that_fails(llvm, monkeypatch):
+    import drjit as dr
+    import mitsuba as mi
+
+    from whitted.render import render_file
+
+    def failing(*args, **kwargs):
+        raise RuntimeError("out of memory")
+
+    monkeypatch.setattr(mi, "render", failing)
+    with pytest.raises(Exception, match="rendering failed"):
+        render_file(SCENES / "stages" / "02_diffuse.xml", size="8x8")
+    assert not dr.flag(dr.JitFlag.KernelHistory)
+
+
+def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, monkeypatch):
+    import mitsuba as mi
+
+    from whitted import supersampling
+    from whitted.physical import study_row
+
+    scene = loaded(SCENES / "stages" / "04_shadows.xml", width=16, height=16)
+    params = mi.traverse(scene)
+    key = next(k for k in params.keys() if k.endswith("intensity.value"))
+    before = np.array(params[key])
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(supersampling, "render_uniform", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        study_row(scene, 16, 16, 4)
+    assert np.array_equal(np.array(mi.traverse(scene)[key]), before)
+    assert scene.integrator().falloff == "none" and scene.integrator().max_depth == 6
+
+
+def test_study_of_a_scene_without_a_light_leaves_out_the_physical_row(tmp_path):
+    from whitted import study
+
+    report = study.run_study(SCENES / "stages" / "01_flat.xml", size="8x8", out=tmp_path, repeat=1,
+                             variant="llvm_ad_rgb", check=False, show_progress=False)
+    assert (tmp_path / "study.json").is_file()
+    assert not [row for row in report["runs"] if row["knob"] == "physical"]

@@ -118,9 +118,21 @@ SCENE_CASES = [
     ("texture_zero_size", textured("empty.png"), [], {"empty.png": zero_size_png()}, ["empty.png"]),
     ("no_sensor", STAGE[: STAGE.index("<sensor")] + STAGE[STAGE.index("</sensor>") + len("</sensor>"):], [], {},
      ["no <sensor>"]),
-    ("unsupported_bsdf", with_material('<bsdf type="roughconductor"/>'), [], {}, ["not supported", "RoughConductor"]),
+    ("unsupported_bsdf", with_material('<bsdf type="roughconductor"/>'), [], {},
+     ['<bsdf type="roughconductor" id="red">', "not supported", "phong", "--integrator path"]),
     ("unsupported_emitter", STAGE[:STAGE.index("<emitter")] + '<emitter type="constant"/>'
-     + STAGE[STAGE.index("</emitter>") + len("</emitter>"):], [], {}, ["not supported", "point"]),
+     + STAGE[STAGE.index("</emitter>") + len("</emitter>"):], [], {},
+     ['<emitter type="constant">', "point lights only", "background", "--integrator path"]),
+    ("area_light", mutate(STAGE, "<ref id=\"red\"/>", '<ref id="red"/><emitter type="area"/>'), [], {},
+     ['<emitter type="area">', "point lights only", "--integrator path"]),
+    ("envmap", STAGE[:STAGE.index("<emitter")] + '<emitter type="envmap"><string name="filename" '
+     f'value="{SCENES}/textures/globe.png"/></emitter>' + STAGE[STAGE.index("</emitter>") + len("</emitter>"):],
+     [], {}, ['<emitter type="envmap">', "point lights only"]),
+    ("unknown_parameter_passthrough", with_material(
+        '<bsdf type="passthrough"><rgb name="transmitance" value="0.5"/></bsdf>'), [], {},
+     ["passthrough", "transmitance", "not a parameter"]),
+    ("shadows_not_boolean", mutate(STAGE, '<boolean name="shadows" value="true"/>',
+                                   '<string name="shadows" value="off"/>'), [], {}, ["shadows", "boolean"]),
     ("light_position_nan", mutate(STAGE, 'x="15" y="20" z="-20"', 'x="nan" y="20" z="-20"'), [], {},
      ["position", "finite"]),
     ("scale_zero", mutate(STAGE, '<scale x="25" y="95" z="1"/>', '<scale x="0" y="95" z="1"/>'), [], {},
@@ -150,6 +162,8 @@ OPTION_CASES = [
     ("integrator_with_adaptive", ["--integrator", "path", "--adaptive", "0.1"], ["--adaptive", "whitted"]),
     ("integrator_with_reference", ["--integrator", "path", "--engine", "reference"],
      ["--integrator", "mitsuba engine"]),
+    ("define_malformed", ["-D", "spp"], ["-D", "NAME=VALUE"]),
+    ("threads_zero", ["-t", "0"], ["-t 0", "at least 1"]),
 ]
 
 
@@ -263,3 +277,20 @@ def test_ctrl_c_during_a_render_exits_130_and_leaves_no_file(tmp_path):
     assert process.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr
     assert not list(tmp_path.iterdir())
+
+
+REFERENCE_CASES = [  # what the reference engine refuses in one line (Mitsuba would take the scene)
+    ("rotate_angle_not_a_number", mutate(STAGE, 'angle="-90"', 'angle="-90deg"'), ["angle", "-90deg", "not a number"]),
+    ("lookat_without_target", mutate(STAGE, 'target="0, -0.22, -1" ', ""), ["lookat", "origin and target"]),
+]
+
+
+@pytest.mark.parametrize("case", REFERENCE_CASES, ids=[c[0] for c in REFERENCE_CASES])
+def test_bad_scene_for_the_reference_is_one_line_and_exit_2(case, tmp_path):
+    name, text, words = case
+    scene = tmp_path / "scene.xml"
+    scene.write_text(text)
+    result, seconds = run_cli("render", str(scene), "--engine", "reference", "--size", "8x8",
+                              "-o", str(tmp_path / "out.exr"), cwd=tmp_path)
+    assert_clean_error(result, seconds, words + ["scene.xml"])
+    assert not (tmp_path / "out.exr").exists()

@@ -459,3 +459,63 @@ def test_stage_07_mirror_reflects_the_floor():
     # Mitsuba starts the mirror ray ~0.01 units off the sphere (see TOLERANCES): the floor point
     # moves by about that much, which changes n.l there by ~1e-4 (measured error <= 2.8e-5).
     check_pixels(7, pixels(mirror), "mirror sphere showing the floor", mi_tol=1e-4)
+
+
+# ---- 4. Small scenes of what the shipped ones do not show -----------------------------------
+
+def small_scene(body: str, camera: str = '<float name="fov" value="40"/>',
+                lookat: str = 'origin="0, 0, 0" target="0, 0, -1" up="0, 1, 0"',
+                defaults: str = "") -> str:
+    return f"""<scene version="3.0.0">
+    <default name="width" value="24"/><default name="height" value="18"/>{defaults}
+    <integrator type="whitted"/>
+    <sensor type="perspective">{camera}
+        <transform name="to_world"><lookat {lookat}/></transform>
+        <film type="hdrfilm"><integer name="width" value="$width"/><integer name="height" value="$height"/>
+            <rfilter type="box"/></film>
+        <sampler type="stratified"><integer name="sample_count" value="1"/><boolean name="jitter" value="false"/></sampler>
+    </sensor>
+    <emitter type="point"><point name="position" x="1" y="2" z="1"/><rgb name="intensity" value="1"/></emitter>
+    {body}
+</scene>"""
+
+
+SPHERE = '<shape type="sphere"><point name="center" x="0.4" y="0" z="-3"/><float name="radius" value="0.7"/>{}</shape>'
+WALL = ('<shape type="rectangle"><transform name="to_world"><scale value="2"/><translate z="-5"/></transform>'
+        '{}</shape>')
+TEXTURED = ('<bsdf type="phong"><texture type="spheremap" name="diffuse_reflectance">'
+            '<string name="filename" value="{}"/></texture></bsdf>')
+SMALL_SCENES = {
+    # twosided was refused (Mitsuba 3.9 names its class TwoSidedBRDF, not TwoSided)
+    "twosided_diffuse": small_scene(SPHERE.format('<bsdf type="twosided"><bsdf type="diffuse">'
+                                                  '<rgb name="reflectance" value="0.2, 0.6, 0.3"/></bsdf></bsdf>')
+                                    + WALL.format('<bsdf type="diffuse"/>')),
+    "twosided_conductor": small_scene(SPHERE.format('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>')
+                                      + WALL.format('<bsdf type="diffuse"/>')),
+    # planar without min / max: the plugin's (0, 0) and (1, 1) (the reference crashed)
+    "planar_defaults": small_scene(WALL.format(
+        f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
+        f'<string name="filename" value="{SCENES / "textures" / "floor.png"}"/></texture></bsdf>')),
+    # a lookat without up: Mitsuba makes one (the reference failed on it)
+    "lookat_without_up": small_scene(SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'),
+                                     lookat='origin="0, 0, 0" target="0, 0, -1"'),
+    # no fov: Mitsuba's 50 mm lens along the diagonal (the reference took 39.3 degrees across)
+    "default_fov": small_scene(SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'),
+                               camera=""),
+    # a <default> whose name starts another's: $w must not eat into $width
+    "prefix_defaults": small_scene(SPHERE.format('<bsdf type="diffuse"><rgb name="reflectance" value="$w"/></bsdf>'),
+                                   defaults='<default name="w" value="0.8"/>'),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SMALL_SCENES))
+def test_engines_agree_on_small_scenes(name, tmp_path):
+    path = tmp_path / f"{name}.xml"
+    path.write_text(SMALL_SCENES[name])
+    mitsuba, mitsuba_stats = render_file(path, engine="mitsuba", variant=VARIANT)
+    reference, reference_stats = render_file(path, engine="reference")
+    assert mitsuba.shape == reference.shape == (18, 24, 3)
+    assert np.std(reference) > 0.01
+    broken = violations(compare_images(reference, mitsuba))
+    assert not broken, f"{name}: {broken}; images in {save_case('small_' + name, mitsuba, reference)}"
+    assert mitsuba_stats.rays == pytest.approx(reference_stats.rays, abs=2)

@@ -235,3 +235,30 @@ def test_stages_command_writes_a_contact_sheet(tmp_path, llvm):
     assert sheet.is_file() and read_png(sheet).shape[0] > 100
     for scene in stage_scenes(SCENES / "stages"):
         assert (tmp_path / f"{scene.stem}.png").is_file()
+
+
+def _sheets_over_a_floor(count: int) -> str:
+    """``count`` pass-through sheets (T = 0.9) stacked between a light and a diffuse floor."""
+    sheets = "".join(
+        f'<shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/>'
+        f'<translate y="{50 + i}"/></transform><bsdf type="passthrough"><rgb name="transmittance" value="0.9"/>'
+        f'<bsdf type="diffuse"/></bsdf></shape>' for i in range(count))
+    return scene_xml(f"""
+        <emitter type="point"><point name="position" x="0" y="100" z="0"/><rgb name="intensity" value="1"/></emitter>
+        <shape type="rectangle"><transform name="to_world"><scale value="10"/><rotate x="1" angle="-90"/></transform>
+            <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>
+        {sheets}""", integrator='<rgb name="ambient" value="0"/>', width=9, height=9, fov=5,
+        origin="0, 5, 20", target="0, 0, 0")
+
+
+@pytest.mark.parametrize("count,expected", [(15, 0.5 * 0.9 ** 15), (16, 0.5 * 0.9 ** 16), (17, 0.0)])
+def test_a_tinted_shadow_ray_crosses_sixteen_surfaces_and_the_seventeenth_blocks_it(count, expected,
+                                                                                     tmp_path, llvm):
+    """Both engines: the floor under n sheets is kd * 0.9^n up to n = 16 (the integrator's
+    "up to 16 surfaces"), black from 17 on. (It was black from 16 on in the plugins.)"""
+    from whitted.render import render_file
+
+    path = write_scene(tmp_path, _sheets_over_a_floor(count))
+    for engine in ("mitsuba", "reference"):
+        image, _ = render_file(path, engine=engine)
+        assert image[4, 4] == pytest.approx(np.full(3, expected), abs=1e-6), engine

@@ -181,3 +181,16 @@ def test_volpath_sees_through_passthrough_in_shadow_rays_path_does_not(tmp_path,
     expected = 0.5 / np.pi * 16 / 5 ** 2 * np.array([0.8, 0.5, 0.2]) ** 2
     assert np.allclose(centre["volpath"], expected, rtol=1e-4), (centre["volpath"], expected)
     assert np.all(centre["path"] == 0)
+
+
+def test_a_path_scene_with_unlimited_depth_loads_and_renders(tmp_path, llvm):
+    """max_depth -1 is path's "no limit": the loader's own checks must not refuse it (they
+    refused max_depth < 1 for any plugin)."""
+    import mitsuba as mi
+
+    from whitted.loading import load_scene
+
+    text = STOCK_ONLY.replace('<integer name="max_depth" value="$max_depth"/>', "").replace(
+        '<integrator type="whitted">', '<integrator type="path"><integer name="max_depth" value="-1"/>')
+    scene = load_scene(write_scene(tmp_path, text))
+    assert np.array(mi.render(scene, spp=4)).std() > 0

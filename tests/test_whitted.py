@@ -230,6 +230,25 @@ def test_effects_name_only_what_the_stage_has(llvm):
     assert small < 0.6 * large, (small, large)
 
 
+def test_effects_see_textures_under_any_bsdf(tmp_path, llvm):
+    """A procedural texture on a stock diffuse, or inside a passthrough, is a texture too (only
+    bitmaps under stock BSDFs were seen)."""
+    from whitted.loading import load_scene
+
+    checker = '<texture type="checker3d" name="reflectance"/>'
+    for material in (f'<bsdf type="diffuse">{checker}</bsdf>',
+                     f'<bsdf type="passthrough"><bsdf type="diffuse">{checker}</bsdf></bsdf>'):
+        path = write_scene(tmp_path, scene_xml(
+            '<emitter type="point"><point name="position" x="0" y="2" z="0"/></emitter>'
+            f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{material}</shape>'))
+        scene = load_scene(path)
+        assert scene.integrator().prepare(scene).textures, material
+    plain = write_scene(tmp_path, scene_xml('<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>'
+                                            '<bsdf type="diffuse"/></shape>'))
+    scene = load_scene(plain)
+    assert not scene.integrator().prepare(scene).textures
+
+
 def test_effects_command_prints_json():
     result = subprocess.run([sys.executable, "-m", "whitted.cli", "effects", "--json",
                              str(SCENES / "stages" / "04_shadows.xml")], capture_output=True, text=True)
@@ -281,3 +300,33 @@ def test_import_whitted_loads_neither_mitsuba_nor_drjit():
     code = "import sys, whitted; print('mitsuba' in sys.modules or 'drjit' in sys.modules)"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert result.returncode == 0 and result.stdout.strip() == "False"
+
+
+# ---- The integrator's loop, part by part ---------------------------------------------------------
+
+def test_a_resumed_branch_is_the_ray_that_was_kept_time_included(llvm):
+    """keep_pending stores a child whole; resume_deepest brings back its origin, direction,
+    time and throughput, in the deepest slot first (it was rebuilt from origin and direction,
+    time 0)."""
+    import drjit as dr
+    import mitsuba as mi
+
+    from whitted.integrators.whitted import Branch, TreeWalk, keep_pending, resume_deepest
+
+    def ray(z, time):
+        return mi.Ray3f(mi.Point3f(0, 0, z), mi.Vector3f(0, 1, 0), time, mi.Color0f())
+
+    walk = TreeWalk(ray=ray(0.0, 0.0), throughput=mi.Color3f(1.0), depth=mi.UInt32(1, 2),
+                    radiance=mi.Color3f(0.0), active=mi.Bool(True, True),
+                    pending=[Branch(dr.zeros(mi.Ray3f, 2), mi.Color3f(0.0)) for _ in range(3)],
+                    pending_mask=mi.UInt32(0, 0), rays=[])
+    keep_pending(walk, Branch(ray(1.0, 0.25), mi.Color3f(0.5)), mi.Bool(True, True))  # depth 1 and 2
+    walk.depth = mi.UInt32(2, 3)
+    keep_pending(walk, Branch(ray(2.0, 0.75), mi.Color3f(0.1)), mi.Bool(False, True))  # lane 1, depth 3
+    assert list(walk.pending_mask) == [0b1, 0b110]
+    resume_deepest(walk, mi.Bool(True, True))
+    assert list(walk.ray.o.z) == [1.0, 2.0] and list(walk.ray.time) == [0.25, 0.75]
+    assert np.allclose(np.array(walk.throughput)[0], [0.5, 0.1]) and list(walk.depth) == [2, 4]
+    assert list(walk.pending_mask) == [0, 0b010]
+    resume_deepest(walk, mi.Bool(False, True))
+    assert list(walk.ray.time) == [0.25, 0.25] and list(walk.depth) == [2, 3]

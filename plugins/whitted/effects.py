@@ -4,8 +4,10 @@ The ``whitted`` integrator reads the scene into an `Effects` record once per ren
 only the sections of its kernel whose effect is present (a scene without mirrors compiles no
 reflection code). ``whitted effects SCENE`` prints the same record.
 
-It is also where a scene the integrator cannot render is refused, with the shape and BSDF named:
-only point lights, and only the BSDFs listed in `whitted.bsdfs.response.STOCK_BSDFS` plus ours.
+It is also where a scene the integrator cannot render is refused, in one line that names the XML
+element as the user wrote it (``<bsdf type="roughconductor" id="gold">``), says what the whitted
+integrator renders, and points to the way out: only point lights, and only the BSDFs listed in
+`whitted.bsdfs.response.STOCK_BSDFS` plus ours.
 """
 
 from __future__ import annotations
@@ -16,6 +18,21 @@ import mitsuba as mi
 
 from .bsdfs.response import STOCK_BSDFS, is_ours, transmission_lobe
 from .errors import WhittedError
+
+# Mitsuba's class names -> the XML plugin names a user writes (for the messages).
+XML_NAMES = {
+    "SmoothDiffuse": "diffuse", "SmoothDielectric": "dielectric", "ThinDielectric": "thindielectric",
+    "RoughDielectric": "roughdielectric", "SmoothConductor": "conductor",
+    "RoughConductor": "roughconductor", "Hair": "hair", "SmoothPlastic": "plastic",
+    "RoughPlastic": "roughplastic", "BlendBSDF": "blendbsdf", "MaskBSDF": "mask",
+    "TwoSidedBRDF": "twosided", "Principled": "principled", "PrincipledThin": "principledthin",
+    "PolarizedPlastic": "pplastic", "Null": "null", "MeasuredBSDF": "measured",
+    "BumpMap": "bumpmap", "NormalMap": "normalmap",
+    "PointLight": "point", "AreaLight": "area", "ConstantBackgroundEmitter": "constant",
+    "EnvironmentMapEmitter": "envmap", "SpotLight": "spot", "DirectionalEmitter": "directional",
+    "DirectionalArea": "directionalarea", "Projector": "projector",
+}
+SUPPORTED_BSDFS = "phong, passthrough, diffuse, conductor, dielectric, thindielectric and twosided"
 
 
 @dataclass(frozen=True)
@@ -28,16 +45,26 @@ class Effects:
     reflection: bool       # some surface spawns a mirror branch
     refraction: bool       # some surface refracts (dielectric, thindielectric)
     passthrough: bool      # some surface lets rays pass straight through (passthrough)
-    textures: bool         # some parameter is a texture
-    supersampling: bool    # more than one camera ray per pixel
+    textures: bool         # some parameter varies over the surface (a texture)
 
     def present(self) -> list[str]:
         """Names of the effects that are on, in a fixed order (for printing)."""
         return [name for name, value in asdict(self).items() if value is True]
 
 
+def element(kind: str, obj) -> str:
+    """The XML element of a loaded object, as the user wrote it: <bsdf type="roughconductor" id="gold">."""
+    name = XML_NAMES.get(obj.class_name(), obj.class_name())
+    ident = obj.id()
+    named = f' id="{ident}"' if ident and not ident.startswith("_unnamed") else ""
+    return f'<{kind} type="{name}"{named}>'
+
+
 def _shape_name(shape) -> str:
-    return shape.id() or str(shape).split("[", 1)[0]
+    ident = shape.id()
+    if ident and not ident.startswith("_unnamed"):
+        return f"shape '{ident}'"
+    return f'a <shape type="{str(shape).split("[", 1)[0].lower()}">'
 
 
 def _twosided_nested_is_ours(bsdf) -> bool:
@@ -45,47 +72,61 @@ def _twosided_nested_is_ours(bsdf) -> bool:
     return any(is_ours(node) for node in mi.traverse(bsdf).hierarchy if node is not bsdf)
 
 
+def _textured(bsdf) -> bool:
+    """Some texture under ``bsdf`` varies over the surface (ours, bitmap, checkerboard, ...)."""
+    return any(isinstance(node, mi.Texture) and node.is_spatially_varying()
+               for node in mi.traverse(bsdf).hierarchy)
+
+
 def bsdf_effects(bsdf, shape) -> set[str]:
     """The effects one BSDF calls for (names of Effects fields, plus 'shadow_filter')."""
+    effects = {"textures"} if _textured(bsdf) else set()
     if is_ours(bsdf):
-        return bsdf.whitted_effects()
+        return effects | bsdf.whitted_effects()
     kind = STOCK_BSDFS.get(bsdf.class_name())
     if kind is None:
         raise WhittedError(
-            f"shape '{_shape_name(shape)}': BSDF '{bsdf.class_name()}' is not supported by the whitted "
-            f"integrator (use phong, passthrough, diffuse, conductor, dielectric, thindielectric, "
-            f"twosided)")
+            f"{element('bsdf', bsdf)} (on {_shape_name(shape)}) is not supported by the whitted "
+            f"integrator, which renders {SUPPORTED_BSDFS}: render this scene with "
+            f"--integrator path (or volpath)")
     flags = bsdf.flags()
     if kind == "twosided":
         supported = (mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.DeltaReflection
                      | mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide)
         if int(flags) & ~int(supported) or _twosided_nested_is_ours(bsdf):
             raise WhittedError(
-                f"shape '{_shape_name(shape)}': twosided may wrap only diffuse or conductor under the "
-                f"whitted integrator (phong and passthrough already shade both sides: drop the wrapper)")
-    effects = set()
+                f"{element('bsdf', bsdf)} (on {_shape_name(shape)}): twosided may wrap only diffuse or "
+                f"conductor under the whitted integrator (phong and passthrough already shade both "
+                f"sides: drop the wrapper)")
     if mi.has_flag(flags, mi.BSDFFlags.DiffuseReflection):
         effects.add("local")
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
         effects.add("reflection")
     if transmission_lobe(flags) is not None:
         effects |= {"refraction", "shadow_filter"}
-    if any(key.endswith(".data") for key in mi.traverse(bsdf).keys()):
-        effects.add("textures")
     return effects
 
 
-def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted", spp: int = 1) -> Effects:
+def emitter_problem(emitter) -> str:
+    """Why the whitted integrator cannot render ``emitter``, and the way out."""
+    name = XML_NAMES.get(emitter.class_name(), emitter.class_name())
+    way_out = ("for a constant background give the integrator <rgb name=\"background\" value=\"...\"/>, "
+               "or render this scene with --integrator path" if name == "constant" else
+               "render this scene with --integrator path (or volpath)")
+    return (f"{element('emitter', emitter)} is not supported by the whitted integrator, which "
+            f"renders point lights only: {way_out}")
+
+
+def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted") -> Effects:
     """Inspect ``scene`` (a loaded mi.Scene) and return what the whitted integrator must simulate.
 
-    ``shadows`` / ``shadow_mode``: the integrator's settings; ``spp``: camera rays per pixel.
-    Raises WhittedError for emitters or BSDFs the integrator does not support.
+    ``shadows`` / ``shadow_mode``: the integrator's settings. Raises WhittedError for emitters or
+    BSDFs the integrator does not support.
     """
     lights = 0
     for emitter in scene.emitters():
         if emitter.class_name() != "PointLight":
-            raise WhittedError(f"emitter '{emitter.id()}' of type '{emitter.class_name()}' is not supported "
-                               f"by the whitted integrator: use point emitters")
+            raise WhittedError(emitter_problem(emitter))
         lights += 1
     found: set[str] = set()
     for shape in scene.shapes():
@@ -102,5 +143,4 @@ def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted", spp:
         refraction="refraction" in found,
         passthrough="passthrough" in found,
         textures="textures" in found,
-        supersampling=spp > 1,
     )

@@ -40,6 +40,16 @@ def number(props, plugin: str, name: str, default: float, *, minimum: float | No
     return value
 
 
+def boolean(props, plugin: str, name: str, default: bool) -> bool:
+    """A boolean parameter (<boolean> in XML, True/False in a dict; not a string or a number)."""
+    if name not in props:
+        return default
+    value = props.get(name)
+    if not isinstance(value, bool):
+        fail(plugin, name, f"must be a boolean (true or false), got {type(value).__name__} '{value}'")
+    return value
+
+
 def choice(props, plugin: str, name: str, default: str, allowed: tuple[str, ...]) -> str:
     """A string parameter that must be one of ``allowed``."""
     if name not in props:

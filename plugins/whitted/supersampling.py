@@ -244,12 +244,12 @@ def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
 
 def prepared(scene, n: int, integrator=None) -> CameraRays:
     """The camera rays of a render of n x n samples, the whitted integrator's counters and
-    effects reset for it."""
+    effects reset for it (``n`` is for the message's sake: the rays ask for what they need)."""
     from .registry import is_plugin
 
     integrator = integrator if integrator is not None else scene.integrator()
     if not is_plugin(integrator, "whitted"):
         raise WhittedError(f"adaptive and study renders need the whitted integrator, not "
                            f"{integrator.class_name()} (render with --spp or --aa instead)")
-    integrator.prepare(scene, 0, n * n)
+    integrator.prepare(scene)
     return CameraRays(scene, integrator)

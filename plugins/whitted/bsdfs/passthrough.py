@@ -62,10 +62,12 @@ def define():
         def __init__(self, props):
             super().__init__(props)
             self.transmittance = params.texture(props, "passthrough", "transmittance", 0.5, unit=True)
-            nested = [props.get(name) for name in props.keys() if isinstance(props.get(name), mi.BSDF)]
+            nested = [(name, obj) for name, obj in props.objects(False) if isinstance(obj, mi.BSDF)]
             if len(nested) > 1:
                 params.fail("passthrough", "bsdf", "takes at most one nested bsdf")
-            self.nested = nested[0] if nested else mi.load_dict(
+            for name, _ in nested:
+                props.mark_queried(name)
+            self.nested = nested[0][1] if nested else mi.load_dict(
                 {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
             if not (registry.is_plugin(self.nested, "phong") or self.nested.class_name() == "SmoothDiffuse"):
                 params.fail("passthrough", "bsdf", "must be a phong or a diffuse (the surface's own look)")
@@ -87,10 +89,7 @@ def define():
         def whitted_effects(self):
             nested = self.nested.whitted_effects() if registry.is_plugin(self.nested, "phong") \
                 else {"local"}
-            effects = {"passthrough", "shadow_filter"} | nested
-            if self.transmittance.is_spatially_varying():
-                effects.add("textures")
-            return effects
+            return {"passthrough", "shadow_filter"} | nested
 
         # ---- The Whitted integrator's view ----
         def whitted_response(self, si, active=True):

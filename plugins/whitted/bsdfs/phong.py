@@ -129,8 +129,6 @@ def define():
                 effects.add("specular")
             if self.has_mirror:
                 effects.add("reflection")
-            if self.diffuse.is_spatially_varying():
-                effects.add("textures")
             return effects
 
         # ---- The Whitted integrator's view ----

@@ -24,8 +24,9 @@ thindielectric (the Fresnel split, total internal reflection included), and twos
 
 `shadow_filter_of(bsdf, si)` is the colour a shadow ray keeps when it crosses the surface in the
 "tinted" shadow mode: the plugin's ``shadow_filter`` for ours; for glass, its transmission at
-normal incidence, specular_transmittance * (1 - F0), the ray going on unbent (as POV-Ray's
-filter); 0 for everything else.
+normal incidence, the ray going on unbent (as POV-Ray's filter): specular_transmittance * (1 - F0)
+for dielectric, specular_transmittance * (1 - R0) with R0 = 2 F0 / (1 + F0) for thindielectric
+(a sheet's two faces); 0 for everything else.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ STOCK_BSDFS = {
     "SmoothConductor": "conductor",
     "SmoothDielectric": "dielectric",
     "ThinDielectric": "thindielectric",
-    "TwoSided": "twosided",
+    "TwoSidedBRDF": "twosided",
 }
 GLASS_CLASSES = ("SmoothDielectric", "ThinDielectric")
 

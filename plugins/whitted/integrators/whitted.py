@@ -28,8 +28,10 @@ Whitted-style ray tracer (:monosp:`whitted`)
  * - shadow_mode
    - string
    - "tinted": a shadow ray goes on through pass-through surfaces (keeping their transmittance)
-     and glass (keeping specular_transmittance * (1 - F0), unbent), up to 16 layers, so such
-     objects cast dimmer, coloured shadows. "opaque": any surface blocks the light (the brief).
+     and glass (keeping its transmission at normal incidence, unbent: specular_transmittance *
+     (1 - F0), or (1 - 2 F0 / (1 + F0)) for thindielectric), up to 16 surfaces (a 17th blocks
+     the light), so such objects cast dimmer, coloured shadows. "opaque": any surface blocks the
+     light (the brief).
    - "tinted"
  * - background
    - rgb
@@ -228,7 +230,7 @@ def define():
                 params.fail("whitted", "max_depth", "must be an integer")
             self.ambient = params.colour(props, "whitted", "ambient", 0.2)
             self.falloff = params.choice(props, "whitted", "falloff", "none", ("none", "inverse_square"))
-            self.shadows = bool(props.get("shadows", True)) if "shadows" in props else True
+            self.shadows = params.boolean(props, "whitted", "shadows", True)
             self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
             self.background = params.colour(props, "whitted", "background", 0.0)
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
@@ -238,12 +240,8 @@ def define():
             self.offset_floor = 0.0
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
-        def prepare(self, scene, sensor=0, spp=0):
-            if isinstance(sensor, int):
-                sensor = scene.sensors()[sensor]
-            samples = spp or sensor.sampler().sample_count()
-            self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode,
-                                      spp=samples)
+        def prepare(self, scene):
+            self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode)
             self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
@@ -251,7 +249,7 @@ def define():
             return self.effects
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
-            self.prepare(scene, sensor, spp)
+            self.prepare(scene)
             return super().render(scene, sensor, seed, spp, develop, evaluate)
 
         def render_forward(self, scene, params, sensor=0, seed=0, spp=0):
@@ -289,8 +287,8 @@ def define():
                     walk.transmittance = dr.select(crossing, walk.transmittance * through,
                                                    walk.transmittance)
                 walk.layers += one_if(crossing)
-                # Past MAX_SHADOW_LAYERS surfaces the light counts as blocked.
-                walk.transmittance = dr.select(crossing & (walk.layers >= MAX_SHADOW_LAYERS), 0.0,
+                # A shadow ray crosses up to MAX_SHADOW_LAYERS surfaces; the next one blocks it.
+                walk.transmittance = dr.select(crossing & (walk.layers > MAX_SHADOW_LAYERS), 0.0,
                                                walk.transmittance)
                 walk.active = crossing & dr.any(walk.transmittance > 0)
                 walk.segment = dr.select(walk.active, spawn_to(hit, walk.light, floor), walk.segment)

@@ -56,6 +56,16 @@ def rotate(axis, degrees):
     return m
 
 
+def coordinate_system(direction):
+    """The first tangent of Mitsuba's orthonormal basis around ``direction`` (Duff et al. 2017,
+    "Building an orthonormal basis, revisited"): the up vector it gives a lookat without one."""
+    n = direction / np.linalg.norm(direction)
+    sign = math.copysign(1.0, n[2])
+    a = -1.0 / (sign + n[2])
+    b = n[0] * n[1] * a
+    return np.array([1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]])
+
+
 def look_at(origin, target, up):
     """Mitsuba's look_at: columns (left, up', dir, origin), so camera +x points to the image's left."""
     direction = (target - origin) / np.linalg.norm(target - origin)
@@ -215,11 +225,13 @@ class Reader:
         raise WhittedError(f"{self.path}: {describe(elem)}: {message}")
 
     # -- attribute values --
-    def vector(self, elem, missing, keys="xyz"):
-        """value="a, b, c" or x/y/z attributes (missing ones = `missing`)."""
+    def vector(self, elem, missing, keys="xyz", single=False):
+        """value="a, b, c" or x/y/z attributes (missing ones = `missing`); ``single``: value="a"."""
         try:
             if elem.get("value") is not None:
                 v = numbers(elem.get("value"))
+                if single and len(v) == 1:
+                    return v[0]
                 if len(v) != 3:
                     raise ValueError
                 return np.array(v)
@@ -233,26 +245,37 @@ class Reader:
             if op.tag == "translate":
                 step = translate(self.vector(op, 0.0))
             elif op.tag == "scale":
-                if op.get("value") is not None and len(numbers(op.get("value"))) == 1:
-                    step = scale(numbers(op.get("value"))[0])
+                if op.get("value") is not None and len(op.get("value").replace(",", " ").split()) == 1:
+                    step = scale(self.vector(op, 1.0, single=True))
                 else:
                     step = scale(self.vector(op, 1.0))
             elif op.tag == "rotate":
                 axis = self.vector(op, 0.0)
                 if abs(np.linalg.norm(axis) - 1.0) > 1e-6:  # Mitsuba does not normalise it
                     self.fail(op, "the rotation axis must have length 1")
-                step = rotate(axis, float(op.get("angle", 0.0)))
+                try:
+                    angle = float(op.get("angle", 0.0))
+                except ValueError:
+                    self.fail(op, f"angle '{op.get('angle')}' is not a number (degrees)")
+                step = rotate(axis, angle)
             elif op.tag == "matrix":
-                values = numbers(op.get("value", ""))
+                try:
+                    values = numbers(op.get("value", ""))
+                except ValueError:
+                    values = []
                 if len(values) != 16:
                     self.fail(op, "needs 16 values (row-major 4x4)")
                 step = np.array(values).reshape(4, 4)
             elif op.tag == "lookat":
                 try:
-                    o, t, u = (np.array(numbers(op.get(k)))
-                               for k in ("origin", "target", "up"))
-                except (TypeError, ValueError):
-                    self.fail(op, "needs origin, target and up, three numbers each")
+                    o, t = (np.array(numbers(op.get(k)), dtype=float) for k in ("origin", "target"))
+                    u = np.array(numbers(op.get("up", "0, 0, 0")), dtype=float)
+                    if not (o.shape == t.shape == u.shape == (3,)):
+                        raise ValueError
+                except (AttributeError, TypeError, ValueError):
+                    self.fail(op, "needs origin and target (and up), three numbers each")
+                if not np.any(u) and np.any(t - o):  # no up: Mitsuba makes one, as here
+                    u = coordinate_system(t - o)
                 if np.linalg.norm(np.cross(u, t - o)) == 0:
                     self.fail(op, "target equals origin, or up is parallel to the view direction")
                 step = look_at(o, t, u)
@@ -286,8 +309,8 @@ class Reader:
                 tex = Spheremap(image)
             else:
                 a, b = self.axes(p, "xz")
-                lo, hi = p.point("min", None), p.point("max", None)
-                if lo is None or hi is None or lo[0] == hi[0] or lo[1] == hi[1]:
+                lo, hi = p.point("min", (0.0, 0.0, 0.0)), p.point("max", (1.0, 1.0, 0.0))  # the plugin's
+                if lo[0] == hi[0] or lo[1] == hi[1]:
                     self.fail(elem, "needs points 'min' and 'max' with min.x != max.x, min.y != max.y")
                 tex = Planar(a, b, (lo[0], lo[1]), (hi[0], hi[1]), image)
         elif kind == "checker3d":
@@ -429,8 +452,21 @@ class Reader:
         p = Params(self, elem)
         if elem.get("type") != "perspective":
             self.fail(elem, "unsupported sensor type (only perspective)")
-        fov = p.float("fov", 39.3077, positive=True)
-        fov_axis = p.string("fov_axis", "x", ("x", "y", "diagonal", "smaller", "larger"))
+        if "fov" in p.values and "focal_length" in p.values:
+            self.fail(elem, "give either 'fov' or 'focal_length', not both")
+        if "fov" in p.values:
+            fov = p.float("fov", 0.0, positive=True)
+            fov_axis = p.string("fov_axis", "x", ("x", "y", "diagonal", "smaller", "larger"))
+        else:  # Mitsuba's default: a 50 mm lens on 36 x 24 mm film, measured along the diagonal
+            text = p.string("focal_length", "50mm")
+            try:
+                focal = float(text[:-2] if text.endswith("mm") else text)
+            except ValueError:
+                self.fail(elem, f"focal_length '{text}' is not a length in mm, like 50mm")
+            if not focal > 0:
+                self.fail(elem, "focal_length must be > 0")
+            fov = math.degrees(2 * math.atan(math.hypot(36.0, 24.0) / (2 * focal)))
+            fov_axis = "diagonal"
         near, far = p.float("near_clip", 0.01, positive=True), p.float("far_clip", 1e4, positive=True)
         to_world = p.transform("to_world")
         if not np.allclose(to_world[:3, :3].T @ to_world[:3, :3], np.eye(3), atol=1e-4):
