@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install whitted-mitsuba into ./.venv on a Debian/Ubuntu machine.
 #   bash scripts/install.sh          the package and its dependencies
-#   bash scripts/install.sh --test   ... plus the test tools (pytest, flip-evaluator)
+#   bash scripts/install.sh --test   ... plus the test tool (pytest)
 # Mitsuba's llvm variants need libLLVM 17 or newer (older ones abort the process): when none is
 # installed, libllvm19 is installed with apt (as root, or through sudo).
 set -euo pipefail

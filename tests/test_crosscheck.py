@@ -519,3 +519,43 @@ def test_engines_agree_on_small_scenes(name, tmp_path):
     broken = violations(compare_images(reference, mitsuba))
     assert not broken, f"{name}: {broken}; images in {save_case('small_' + name, mitsuba, reference)}"
     assert mitsuba_stats.rays == pytest.approx(reference_stats.rays, abs=2)
+
+
+def texture_file(folder: Path, kind: str) -> Path:
+    """A small photo-like texture of ``kind``: 'jpeg', 'png16' (16-bit grey) or 'palette' (8-bit
+    palette PNG), written with Pillow."""
+    from PIL import Image
+
+    y, x = np.mgrid[0:48, 0:64]
+    rgb = np.stack([128 + 100 * np.sin(x / 5.0), 128 + 100 * np.cos(y / 7.0), (x * y) % 256], axis=-1)
+    path = folder / {"jpeg": "tex.jpg", "png16": "tex16.png", "palette": "texp.png"}[kind]
+    if kind == "jpeg":
+        Image.fromarray(rgb.astype(np.uint8)).save(path, quality=95)
+    elif kind == "png16":
+        Image.fromarray((rgb[..., 0] * 256).astype(np.uint16)).save(path)
+    else:
+        Image.fromarray(rgb.astype(np.uint8)).quantize(colors=32).save(path)
+    return path
+
+
+@pytest.mark.parametrize("kind", ["jpeg", "png16", "palette"])
+def test_engines_agree_on_every_kind_of_texture_file(kind, tmp_path):
+    """A JPEG, a 16-bit PNG and a palette PNG: Mitsuba's bitmap and the reference (Pillow) read
+    them alike (the reference's own PNG reader refused all three)."""
+    from PIL import Image
+
+    texture = texture_file(tmp_path, kind)
+    with Image.open(texture) as image:
+        assert image.mode == {"jpeg": "RGB", "png16": "I;16", "palette": "P"}[kind]
+    path = tmp_path / "textured.xml"
+    path.write_text(small_scene(WALL.format(
+        f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
+        f'<point name="min" x="-2" y="-2" z="0"/><point name="max" x="2" y="2" z="0"/>'
+        f'<string name="filename" value="{texture}"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>')))
+    mitsuba, _ = render_file(path, engine="mitsuba", variant=VARIANT)
+    reference, _ = render_file(path, engine="reference")
+    assert np.std(reference) > 0.01
+    metrics = compare_images(reference, mitsuba)
+    broken = violations(metrics)
+    assert not broken, f"{kind}: {broken}; images in {save_case('texture_' + kind, mitsuba, reference)}"
+    assert metrics["max_abs"] < 2e-3  # the same texels, decoded alike (float32 against float64)

@@ -159,14 +159,18 @@ def command_render(args) -> int:
         use_mitsuba(args.variant, args.threads)
     elif args.threads is not None:
         raise WhittedError("-t/--threads applies to the mitsuba engine only")
-    for scene, path in zip(args.scenes, paths):
-        image, stats = render_file(scene, size=args.size, spp=args.spp, aa=args.aa,
-                                   max_depth=args.max_depth, variant=args.variant, engine=args.engine,
-                                   extra=extra, adaptive=args.adaptive, recurse=args.recurse,
-                                   integrator=args.integrator)
-        exr, png = save_render(path, image, stats.metadata(scene))
-        print(f"wrote {exr} and {png}")
-        print(stats.line())
+    from .progress import Progress
+
+    with Progress(3 * len(args.scenes), "render", min_seconds=PROGRESS_SECONDS) as bar:
+        for scene, path in zip(args.scenes, paths):
+            image, stats = render_file(scene, size=args.size, spp=args.spp, aa=args.aa,
+                                       max_depth=args.max_depth, variant=args.variant,
+                                       engine=args.engine, extra=extra, adaptive=args.adaptive,
+                                       recurse=args.recurse, integrator=args.integrator,
+                                       progress=bar.step)
+            exr, png = save_render(path, image, stats.metadata(scene))
+            bar.step(f"wrote {exr.name} and {png.name}")
+            bar.write(f"wrote {exr} and {png}\n{stats.line()}")
     return 0
 
 
@@ -273,14 +277,23 @@ def command_study(args) -> int:
 
 # ---- Running a command -------------------------------------------------------------------------
 
+PROGRESS_SECONDS = 2.0  # in a log, a render's progress line for each step that took this long
 PACKAGES = {"flip_evaluator": "flip-evaluator", "colour": "colour-science", "matplotlib": "matplotlib"}
 
 
 def require(*modules: str) -> None:
-    """Refuse, before any work, a command whose run-time packages are missing."""
-    from importlib.util import find_spec
+    """Refuse, before any work, a command whose run-time packages are missing (each is imported
+    here: the command imports it anyway, and an import that fails is what counts)."""
+    import importlib
 
-    missing = [PACKAGES.get(module, module) for module in modules if find_spec(module) is None]
+    missing = []
+    for module in modules:
+        try:
+            with warnings.catch_warnings():  # colour-science warns about its optional packages
+                warnings.simplefilter("ignore")
+                importlib.import_module(module)
+        except ImportError:
+            missing.append(PACKAGES.get(module, module))
     if missing:
         raise WhittedError(f"this command needs {', '.join(missing)}, which is not installed: "
                            f"pip install {' '.join(missing)} (or reinstall whitted-mitsuba)")

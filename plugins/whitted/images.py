@@ -153,10 +153,21 @@ def read_texture(path: str | os.PathLike, raw: bool = False) -> np.ndarray:
     if suffix not in TEXTURE_SUFFIXES:
         raise WhittedError(f"{path}: unsupported texture format '{suffix}' (use .png, .jpg or .exr)")
     pixels = read_png(path)
-    scale = 65535.0 if pixels.dtype == np.uint16 else 255.0
     colour = pixels[..., :3] if pixels.shape[2] >= 3 else np.repeat(pixels[..., :1], 3, axis=2)
-    values = colour.astype(np.float64) / scale
-    return values if raw else srgb_to_linear(values)
+    return decoding_table(pixels.dtype, raw)[colour]
+
+
+_TABLES: dict = {}
+
+
+def decoding_table(dtype, raw: bool = False) -> np.ndarray:
+    """Linear float64 value of every stored 8- or 16-bit value (sRGB-decoded unless ``raw``):
+    a table, so that a texture is decoded by one lookup per texel."""
+    key = (np.dtype(dtype).itemsize, raw)
+    if key not in _TABLES:
+        levels = np.arange(2 ** (8 * key[0]), dtype=np.float64) / (2 ** (8 * key[0]) - 1)
+        _TABLES[key] = levels if raw else srgb_to_linear(levels)
+    return _TABLES[key]
 
 
 # ---- Writing a render --------------------------------------------------------------------------

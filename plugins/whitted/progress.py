@@ -1,8 +1,9 @@
 """Progress of a long command on stderr: a bar on a terminal (tqdm), plain lines in a log.
 
 A log that is not a terminal gets one line a step, ``whitted: study 3/35 (2.1 s): aa = 2``,
-never a carriage return; a terminal gets tqdm's bar. ``Progress(total, ..., enabled=False)``
-shows nothing (library use, tests).
+never a carriage return (with ``min_seconds``: only for steps that took at least that long, so
+that a quick command says nothing but its result); a terminal gets tqdm's bar.
+``Progress(total, ..., enabled=False)`` shows nothing (library use, tests).
 """
 
 from __future__ import annotations
@@ -14,11 +15,12 @@ import time
 class Progress:
     """Steps of a task: ``step(label)`` after each; ``close()`` (or ``with``) at the end."""
 
-    def __init__(self, total: int, task: str, stream=None, enabled: bool = True):
+    def __init__(self, total: int, task: str, stream=None, enabled: bool = True,
+                 min_seconds: float = 0.0):
         self.total, self.task, self.done = total, task, 0
         self.stream = stream if stream is not None else sys.stderr
-        self.enabled = enabled
-        self.start = time.perf_counter()
+        self.enabled, self.min_seconds = enabled, min_seconds
+        self.start = self.last = time.perf_counter()
         self.bar = None
         if enabled and _is_terminal(self.stream):
             from tqdm import tqdm
@@ -37,9 +39,18 @@ class Progress:
             self.bar.set_postfix_str(label, refresh=False)
             self.bar.update(1)
         elif self.enabled:
-            elapsed = time.perf_counter() - self.start
-            print(f"whitted: {self.task} {self.done}/{self.total} ({elapsed:.1f} s): {label}",
-                  file=self.stream, flush=True)
+            now = time.perf_counter()
+            if now - self.last >= self.min_seconds:
+                print(f"whitted: {self.task} {self.done}/{self.total} ({now - self.start:.1f} s): {label}",
+                      file=self.stream, flush=True)
+            self.last = now
+
+    def write(self, text: str) -> None:
+        """A result line on stdout (above the bar on a terminal)."""
+        if self.bar is not None:
+            self.bar.write(text, file=sys.stdout)
+        else:
+            print(text, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:

@@ -24,6 +24,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -116,7 +117,7 @@ def check_sampler(scene, request: Request) -> None:
 
 
 def render_mitsuba(scene_path, request: Request, variant: str | None = None,
-                   integrator: str | None = None):
+                   integrator: str | None = None, progress=None):
     """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine.
 
     ``request.adaptive``: the threshold of adaptive supersampling, with ``request.aa`` (default:
@@ -159,6 +160,8 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
         raise WhittedError(f"{scene_path}: {width}x{height} pixels x {spp} spp = {width * height * spp} "
                            f"camera rays is more than the {MAX_SAMPLES} one render allows")
     check_sampler(scene, request)
+    if progress:
+        progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
 
     start = time.perf_counter()
     refined, split, side = None, 0, 1
@@ -186,6 +189,8 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
         # image that must not be mistaken for a finished one.
         raise KeyboardInterrupt
 
+    if progress:
+        progress(f"rendered {Path(scene_path).name} ({render_s:.2f} s)")
     spp = spp if refined is None else side * side
     rays = renderer.ray_counts() if ours else {"camera": width * height * spp}
     stats = RenderStats(width=width, height=height, spp=spp, engine=chosen, load_s=load_s,
@@ -196,7 +201,7 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
     return image[..., :3], stats
 
 
-def render_reference(scene_path, request: Request):
+def render_reference(scene_path, request: Request, progress=None):
     """(image (H, W, 3) float64, RenderStats) from the numpy reference tracer."""
     from . import reference
 
@@ -205,7 +210,11 @@ def render_reference(scene_path, request: Request):
     if request.spp is not None:  # the sampler's own count, as mi.render(spp=...) replaces it
         scene.camera.spp_side = math.isqrt(request.spp - 1) + 1
     load_s = time.perf_counter() - start
+    if progress:
+        progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
     result = reference.render_scene(scene)
+    if progress:
+        progress(f"rendered {Path(scene_path).name} ({result.seconds:.2f} s)")
     camera = scene.camera
     stats = RenderStats(width=camera.width, height=camera.height, spp=camera.spp_side ** 2,
                         engine="reference", load_s=load_s, compile_s=0.0,
@@ -217,16 +226,18 @@ def render_reference(scene_path, request: Request):
 def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
                 engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
-                recurse: float | None = None, integrator: str | None = None):
-    """Render ``scene_path`` with the given overrides; returns (image, RenderStats)."""
+                recurse: float | None = None, integrator: str | None = None, progress=None):
+    """Render ``scene_path`` with the given overrides; returns (image, RenderStats).
+
+    ``progress``: called with a line after loading and after rendering (or None)."""
     if engine not in ("mitsuba", "reference"):
         raise WhittedError(f"unknown engine '{engine}' (mitsuba or reference)")
     request = request_of(scene_path, size=size, spp=spp, aa=aa, max_depth=max_depth, extra=extra,
                          adaptive=adaptive, recurse=recurse, engine=engine)
     if engine == "mitsuba":
-        return render_mitsuba(scene_path, request, variant, integrator)
+        return render_mitsuba(scene_path, request, variant, integrator, progress)
     if variant is not None:
         raise WhittedError("--variant applies to the mitsuba engine only")
     if integrator is not None:
         raise WhittedError("--integrator applies to the mitsuba engine only")
-    return render_reference(scene_path, request)
+    return render_reference(scene_path, request, progress)

@@ -86,6 +86,11 @@ class CameraRays:
             out.append(trace(fx[start:stop], fy[start:stop], group, seed + start))
         return np.concatenate(out) if out else np.zeros((0, 3), np.float32 if group == 1 else np.float64)
 
+    def radiance_and_seen(self, fx: np.ndarray, fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every ray's radiance (K, 3) and its sRGB colour (`seen`)."""
+        linear = self.radiance(fx, fy)
+        return linear, seen(linear)
+
     def _trace_jit(self, fx, fy, group, seed):
         import drjit as dr
         import mitsuba as mi
@@ -147,10 +152,17 @@ def render_uniform(scene, n: int, width: int, height: int) -> np.ndarray:
 # ---- Where colours differ ------------------------------------------------------------------------
 
 def seen(linear: np.ndarray) -> np.ndarray:
-    """sRGB-encoded values clamped to [0, 1]: what a viewer sees (NaN shown as 0)."""
+    """sRGB-encoded values clamped to [0, 1]: what a viewer sees. Dr.Jit's curve in the JIT
+    variants (on the device, float32, fast), colour-science's otherwise (the same curve)."""
+    import drjit as dr
+    import mitsuba as mi
+
+    if dr.is_jit_v(mi.Float):
+        values = np.nan_to_num(np.asarray(linear, dtype=np.float32), nan=0.0)
+        return np.array(dr.linear_to_srgb(mi.TensorXf(values)), dtype=np.float32)
     from .images import linear_to_srgb
 
-    return linear_to_srgb(linear)
+    return linear_to_srgb(linear).astype(np.float32)
 
 
 def differs_from_a_neighbour(colours: np.ndarray, threshold: float) -> np.ndarray:

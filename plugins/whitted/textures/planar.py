@@ -54,10 +54,11 @@ import drjit as dr
 import mitsuba as mi
 
 from .. import params
+from . import mapping
 
 
 def define():
-    class Planar(mi.Texture):
+    class Planar(mapping.define()):
         __doc__ = __doc__
 
         def __init__(self, props):
@@ -88,20 +89,8 @@ def define():
             t = (p[self.axis_b] - self.min.y) * dr.rcp(self.max.y - self.min.y)
             return mi.Point2f(s, t)
 
-        def eval(self, si, active=True):
-            st = self.uv(si.p)
-            lookup = mi.SurfaceInteraction3f(si)
-            lookup.uv = mi.Point2f(st.x, 1.0 - st.y)  # t = 0 is the bottom row, as in OpenGL
-            return self.image.eval(lookup, active)
-
-        def eval_1(self, si, active=True):
-            return dr.mean(self.eval(si, active))
-
-        def mean(self):
-            return self.image.mean()
-
-        def is_spatially_varying(self):
-            return True
+        def st(self, si):
+            return self.uv(si.p)
 
         def traverse(self, callback):
             callback.put("min", self.min, mi.ParamFlags.Differentiable)

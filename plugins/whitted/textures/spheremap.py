@@ -44,10 +44,11 @@ import drjit as dr
 import mitsuba as mi
 
 from .. import params
+from . import mapping
 
 
 def define():
-    class Spheremap(mi.Texture):
+    class Spheremap(mapping.define()):
         __doc__ = __doc__
 
         def __init__(self, props):
@@ -65,20 +66,8 @@ def define():
             t = dr.asin(dr.clip(n.y, -1.0, 1.0)) / dr.pi + 0.5
             return mi.Point2f(s, t)
 
-        def eval(self, si, active=True):
-            st = self.uv(si.sh_frame.n)
-            lookup = mi.SurfaceInteraction3f(si)
-            lookup.uv = mi.Point2f(st.x, 1.0 - st.y)  # the top of the image at the +y pole
-            return self.image.eval(lookup, active)
-
-        def eval_1(self, si, active=True):
-            return dr.mean(self.eval(si, active))
-
-        def mean(self):
-            return self.image.mean()
-
-        def is_spatially_varying(self):
-            return True
+        def st(self, si):
+            return self.uv(si.sh_frame.n)  # (s, t) = (1/2, 1) is the image's top: the +y pole
 
         def traverse(self, callback):
             callback.put("image", self.image, mi.ParamFlags.Differentiable)

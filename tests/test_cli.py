@@ -1,0 +1,211 @@
+"""The command line as Mitsuba users expect it: -D, -t, --version, several scenes, resx / resy,
+--spp on any sampler, what an EXR says about how it was made, progress, and run-time packages."""
+
+from __future__ import annotations
+
+import ast
+import io
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, SCENES, scene_xml, write_scene
+
+STAGE = SCENES / "stages" / "04_shadows.xml"
+
+
+def whitted(*args, cwd, env=None):
+    return subprocess.run([sys.executable, "-m", "whitted.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd, env=dict(os.environ, **(env or {})), timeout=300)
+
+
+def last_line(result) -> str:
+    assert result.returncode == 0, result.stderr
+    return result.stdout.strip().splitlines()[-1]
+
+
+def test_define_sets_any_default_of_the_scene(tmp_path):
+    result = whitted("render", STAGE, "-D", "width=20", "-D", "height=10", "-D", "spp=4",
+                     "-o", tmp_path / "d.exr", cwd=tmp_path)
+    assert last_line(result).startswith("20x10, 4 spp")
+
+
+def test_threads_option_renders_the_same_image(tmp_path):
+    from whitted.images import read_exr
+
+    one = whitted("render", STAGE, "--size", "16x16", "-t", "1", "-o", tmp_path / "one.exr", cwd=tmp_path)
+    two = whitted("render", STAGE, "--size", "16x16", "-t", "2", "-o", tmp_path / "two.exr", cwd=tmp_path)
+    assert one.returncode == two.returncode == 0, one.stderr + two.stderr
+    assert np.array_equal(read_exr(tmp_path / "one.exr"), read_exr(tmp_path / "two.exr"))
+
+
+def test_version_names_whitted_mitsuba_and_drjit(tmp_path):
+    result = whitted("--version", cwd=tmp_path)
+    assert result.returncode == 0
+    import drjit
+    import mitsuba
+
+    assert f"Mitsuba {mitsuba.__version__}" in result.stdout and f"Dr.Jit {drjit.__version__}" in result.stdout
+
+
+def test_several_scenes_in_one_call_each_to_its_own_file(tmp_path):
+    out = tmp_path / "renders"
+    out.mkdir()
+    scenes = [SCENES / "stages" / "02_diffuse.xml", SCENES / "stages" / "03_specular.xml"]
+    result = whitted("render", *scenes, "--size", "8x8", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["02_diffuse.exr", "02_diffuse.png",
+                                                     "03_specular.exr", "03_specular.png"]
+    assert result.stdout.count("8x8, 1 spp") == 2
+    refused = whitted("render", *scenes, "-o", tmp_path / "one.exr", cwd=tmp_path)
+    assert refused.returncode == 2 and "names an existing folder" in refused.stderr
+
+
+RES_SCENE = """<scene version="3.0.0">
+    <default name="resx" value="32"/><default name="resy" value="16"/>
+    <integrator type="whitted"/>
+    <sensor type="perspective"><float name="fov" value="40"/>
+        <film type="hdrfilm"><integer name="width" value="$resx"/><integer name="height" value="$resy"/>
+            <rfilter type="box"/></film>
+        <sampler type="{sampler}"><integer name="sample_count" value="4"/>{jitter}</sampler>
+    </sensor>
+    <emitter type="point"><point name="position" x="0" y="2" z="0"/></emitter>
+    <shape type="sphere"><point name="center" x="0" y="0" z="-3"/><bsdf type="diffuse"/></shape>
+</scene>"""
+
+
+def test_size_sets_resx_and_resy_where_a_scene_names_them_so(tmp_path):
+    scene = tmp_path / "res.xml"
+    scene.write_text(RES_SCENE.format(sampler="stratified", jitter='<boolean name="jitter" value="false"/>'))
+    result = whitted("render", scene, "--size", "12x6", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    assert last_line(result).startswith("12x6, 4 spp")
+
+
+def test_spp_renders_a_scene_whose_sample_count_is_a_literal(tmp_path):
+    scene = tmp_path / "res.xml"
+    scene.write_text(RES_SCENE.format(sampler="stratified", jitter='<boolean name="jitter" value="false"/>'))
+    result = whitted("render", scene, "--spp", "9", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    assert "32x16, 9 spp" in last_line(result) and f"camera {32 * 16 * 9}" in last_line(result)
+
+
+def test_aa_with_an_independent_sampler_says_what_it_renders(tmp_path):
+    scene = tmp_path / "res.xml"
+    scene.write_text(RES_SCENE.format(sampler="independent", jitter=""))
+    result = whitted("render", scene, "--aa", "3", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    warning = result.stderr.strip().splitlines()
+    assert len(warning) == 1 and "IndependentSampler" in warning[0] and "sub-cell centres" in warning[0]
+    assert "9 spp" in last_line(result)
+
+
+def test_exr_header_says_what_made_the_image(tmp_path):
+    from whitted.images import read_exr_header
+
+    result = whitted("render", STAGE, "--size", "8x8", "-o", tmp_path / "m.exr", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    header = read_exr_header(tmp_path / "m.exr")
+    assert header["whitted:scene"] == str(STAGE.resolve())
+    assert header["whitted:integrator"] == "whitted" and "Whitted[max_depth=6" in header["whitted:integrator_parameters"]
+    assert header["whitted:spp"] == "1" and header["whitted:variant"] in ("llvm_ad_rgb", "cuda_ad_rgb")
+    assert "mitsuba 3." in header["whitted:versions"] and float(header["whitted:render_seconds"]) > 0
+    assert header["software"].startswith("whitted-mitsuba")
+    path_run = whitted("render", STAGE, "--size", "8x8", "--integrator", "path:max_depth=3",
+                       "-o", tmp_path / "p.exr", cwd=tmp_path)
+    assert path_run.returncode == 0, path_run.stderr
+    assert read_exr_header(tmp_path / "p.exr")["whitted:integrator"] == "path"
+
+
+# ---- Progress ------------------------------------------------------------------------------------
+
+class Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_in_a_log_is_plain_lines_without_carriage_returns():
+    from whitted.progress import Progress
+
+    log = io.StringIO()
+    with Progress(3, "study", stream=log) as bar:
+        for label in ("truth", "aa = 1", "aa = 2"):
+            bar.show(label)
+            bar.step(label)
+    lines = log.getvalue().splitlines()
+    assert len(lines) == 3 and "\r" not in log.getvalue()
+    assert lines[0].startswith("whitted: study 1/3 (") and lines[2].endswith("): aa = 2")
+
+
+def test_progress_in_a_log_leaves_out_quick_steps():
+    from whitted.progress import Progress
+
+    log = io.StringIO()
+    with Progress(2, "render", stream=log, min_seconds=60) as bar:
+        bar.step("loaded")
+        bar.step("rendered")
+    assert log.getvalue() == ""
+
+
+def test_progress_on_a_terminal_is_a_bar():
+    from whitted.progress import Progress
+
+    terminal = Terminal()
+    with Progress(4, "study", stream=terminal) as bar:
+        for k in range(4):
+            bar.step(f"run {k}")
+    assert "\r" in terminal.getvalue() and "study" in terminal.getvalue()
+
+
+# ---- Run-time packages ---------------------------------------------------------------------------
+
+def third_party_imports() -> set[str]:
+    """Top-level modules imported anywhere in the package, outside the standard library."""
+    found = set()
+    for path in (ROOT / "plugins" / "whitted").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                found |= {alias.name.split(".")[0] for alias in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                found.add(node.module.split(".")[0])
+    return {name for name in found if name not in sys.stdlib_module_names and name != "whitted"}
+
+
+def test_every_package_the_commands_import_is_a_run_time_dependency():
+    """What a command needs at run time is in [project] dependencies, not in an extra."""
+    from importlib.metadata import packages_distributions
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    declared = {requirement.split(">")[0].split("=")[0].split("<")[0].strip().lower()
+                for requirement in project["dependencies"]}
+    distributions = packages_distributions()
+    for module in sorted(third_party_imports()):
+        names = {name.lower() for name in distributions.get(module, [module])}
+        assert names & declared, f"'{module}' ({', '.join(names)}) is imported but not a run-time dependency"
+
+
+HIDE = """
+import importlib.abc, sys
+class Hide(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] == "flip_evaluator":
+            raise ModuleNotFoundError(name)
+sys.meta_path.insert(0, Hide())
+"""
+
+
+@pytest.mark.parametrize("command", ["compare", "study"])
+def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
+    """As without flip-evaluator installed: exit 2, one line naming it, no output folder."""
+    (tmp_path / "sitecustomize.py").write_text(HIDE)
+    env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    args = (["compare", "a.exr", "b.exr"] if command == "compare"
+            else ["study", STAGE, "--size", "8x8", "--out", tmp_path / "study"])
+    result = whitted(*args, cwd=tmp_path, env=env)
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "flip-evaluator" in lines[0] and "pip install" in lines[0]
+    assert not (tmp_path / "study").exists()
