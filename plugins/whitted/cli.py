@@ -1,7 +1,8 @@
 """The ``whitted`` command: every command's options, here in one place.
 
     whitted render SCENE [SCENE ...] [-o OUT.exr | -o DIR] [-D NAME=VALUE ...] [--size WxH]
-                         [--spp N | --aa N] [--adaptive T [--recurse T2]] [--max-depth D]
+                         [--spp N | --aa N] [--adaptive T [--recurse T2 | --corners D]
+                         [--footprints]] [--max-depth D]
                          [-t THREADS] [--variant V] [--engine mitsuba|reference]
                          [--integrator NAME[:key=value,...]]
     whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
@@ -55,6 +56,13 @@ def parser() -> argparse.ArgumentParser:
     render.add_argument("--recurse", type=float, metavar="T2",
                         help="with --adaptive: once more inside refined pixels, 2x2 rays in each sub-cell "
                              "that differs from a neighbouring one by more than T2")
+    render.add_argument("--corners", type=int, metavar="D",
+                        help="with --adaptive: Whitted's own scheme, rays at shared pixel corners, "
+                             "cells split where their corners differ by more than T, D levels (2: a "
+                             "4x4 equivalent, 3: 8x8)")
+    render.add_argument("--footprints", action="store_true",
+                        help="with --adaptive: also refine where a pixel's footprint covers more than "
+                             "one texture cell or texel (the aliasing no comparison of rays sees)")
     render.add_argument("--max-depth", type=int, help="surface interactions per branch (overrides max_depth)")
     render.add_argument("-t", "--threads", type=int, help="number of CPU threads (default: all cores)")
     render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
@@ -167,7 +175,8 @@ def command_render(args) -> int:
                                        max_depth=args.max_depth, variant=args.variant,
                                        engine=args.engine, extra=extra, adaptive=args.adaptive,
                                        recurse=args.recurse, integrator=args.integrator,
-                                       progress=bar.step)
+                                       progress=bar.step, corners=args.corners,
+                                       footprints=args.footprints)
             exr, png = save_render(path, image, stats.metadata(scene))
             bar.step(f"wrote {exr.name} and {png.name}")
             bar.write(f"wrote {exr} and {png}\n{stats.line()}")
@@ -258,7 +267,7 @@ def command_compare(args) -> int:
 
 def command_study(args) -> int:
     require("flip_evaluator", "colour", "matplotlib")
-    from .study import ADAPTIVE_N, adaptive_saving, describe_adaptive, run_study
+    from .study import run_study, verdict_lines
 
     report = run_study(args.scene, size=args.size, out=Path(args.out), repeat=args.repeat,
                        variant=args.variant, check=not args.no_check, physical_spp=args.physical_spp)
@@ -266,10 +275,8 @@ def command_study(args) -> int:
     if check:
         print(f"truth against the reference engine at {check['width']}x{check['height']}: FLIP "
               f"{check['flip']:.4g}, ΔE2000 mean {check['de2000_mean']:.4g}, mean |diff| {check['mean_abs']:.3g}")
-    saving = adaptive_saving(report["runs"])
-    if saving and saving["adaptive"] is not None:
-        print(f"{describe_adaptive(saving)} reaches uniform "
-              f"{ADAPTIVE_N}x{ADAPTIVE_N}'s FLIP in {100 * saving['share']:.0f} % of its time")
+    for line in verdict_lines(report["runs"]):
+        print(line)
     names = ("study.json", "study.csv", "study.md", "study.png")
     print(f"wrote {', '.join(str(Path(args.out) / name) for name in names)}")
     return 0

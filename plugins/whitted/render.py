@@ -64,13 +64,21 @@ class Request:
     aa: int | None = None         # n of n x n (uniform or adaptive)
     adaptive: float | None = None
     recurse: float | None = None
+    corners: int | None = None    # Whitted's corner scheme (levels) instead of n x n refinement
+    footprints: bool = False      # the footprint rule
 
 
 def request_of(scene_path, *, size=None, spp=None, aa=None, max_depth=None, extra=None,
-               adaptive=None, recurse=None, engine="mitsuba") -> Request:
+               adaptive=None, recurse=None, corners=None, footprints=False,
+               engine="mitsuba") -> Request:
     """Check the options against each other and against the scene's declared defaults."""
     declared = scenefile.read(scene_path).defaults
-    request = Request(dict(extra or {}), aa=aa, adaptive=adaptive, recurse=recurse)
+    request = Request(dict(extra or {}), aa=aa, adaptive=adaptive, recurse=recurse,
+                      corners=corners, footprints=footprints)
+    if (corners is not None or footprints) and adaptive is None:
+        raise WhittedError("--corners and --footprints are kinds of --adaptive: give --adaptive T too")
+    if corners is not None and (recurse is not None or aa is not None):
+        raise WhittedError("--corners D sets the levels itself: not with --recurse or --aa")
     names = next((pair for pair in SIZE_NAMES if set(pair) <= set(declared)), SIZE_NAMES[0])
     request.overrides.update(size_overrides(size, names))
     if spp is not None and aa is not None:
@@ -164,7 +172,7 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
         progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
 
     start = time.perf_counter()
-    refined, split, side = None, 0, 1
+    refined, split, side, for_texture = None, 0, 1, 0
     try:
         with kernel_history() as history:
             if request.adaptive is None:
@@ -178,9 +186,20 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                 if tuple(int(v) for v in sensor.film().size()) != (width, height):
                     raise WhittedError(f"{scene_path}: --adaptive renders whole films, and this one "
                                        f"has a crop window")
-                result = render_adaptive(scene, request.adaptive, side, width, height,
-                                         request.recurse, renderer)
-                image, refined, split = result.image, result.refined, result.split
+                if request.corners is not None:
+                    from .corners import render_corners
+                    from .supersampling import prepared
+
+                    side = 2 ** request.corners
+                    rays = prepared(scene, side, renderer, width, height)
+                    result = render_corners(rays, request.adaptive, request.corners, width, height,
+                                            request.footprints)
+                    image, refined, for_texture = result.image, result.split, result.for_texture
+                else:
+                    result = render_adaptive(scene, request.adaptive, side, width, height,
+                                             request.recurse, renderer, request.footprints)
+                    image, refined, split = result.image, result.refined, result.split
+                    for_texture = result.for_texture
     except RuntimeError as exc:
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
@@ -197,7 +216,8 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                         compile_s=compile_seconds(history.kernels), render_s=render_s, rays=rays,
                         integrator="whitted" if ours else plugin_name(renderer),
                         described=str(renderer), refined=refined, threshold=request.adaptive,
-                        recurse=request.recurse, split=split)
+                        recurse=request.recurse, split=split, corners=request.corners,
+                        for_texture=for_texture)
     return image[..., :3], stats
 
 
@@ -226,14 +246,16 @@ def render_reference(scene_path, request: Request, progress=None):
 def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
                 engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
-                recurse: float | None = None, integrator: str | None = None, progress=None):
+                recurse: float | None = None, integrator: str | None = None, progress=None,
+                corners: int | None = None, footprints: bool = False):
     """Render ``scene_path`` with the given overrides; returns (image, RenderStats).
 
     ``progress``: called with a line after loading and after rendering (or None)."""
     if engine not in ("mitsuba", "reference"):
         raise WhittedError(f"unknown engine '{engine}' (mitsuba or reference)")
     request = request_of(scene_path, size=size, spp=spp, aa=aa, max_depth=max_depth, extra=extra,
-                         adaptive=adaptive, recurse=recurse, engine=engine)
+                         adaptive=adaptive, recurse=recurse, corners=corners, footprints=footprints,
+                         engine=engine)
     if engine == "mitsuba":
         return render_mitsuba(scene_path, request, variant, integrator, progress)
     if variant is not None:

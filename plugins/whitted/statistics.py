@@ -35,16 +35,22 @@ class RenderStats:
     threshold: float | None = None
     recurse: float | None = None  # adaptive's second level: its threshold, sub-cells split
     split: int = 0
+    corners: int | None = None    # Whitted's corner scheme: its levels (refined: cells split)
+    for_texture: int = 0          # pixels the footprint rule refined or split alone
 
     def sampling(self) -> str:
         if self.refined is None:
             return f"{self.spp} spp"
+        texture = f", {self.for_texture} for texture" if self.for_texture else ""
+        if self.corners is not None:
+            return (f"Whitted's corners, {self.corners} levels above {self.threshold:g}: split "
+                    f"{self.refined} cells{texture}")
         side = math.isqrt(self.spp)
         share = 100.0 * self.refined / max(1, self.width * self.height)
         second = (f", split {self.split} sub-cells above {self.recurse:g} into 2x2"
                   if self.recurse is not None else "")
         return (f"adaptive {side}x{side} above {self.threshold:g}: refined {self.refined} of "
-                f"{self.width * self.height} pixels ({share:.1f} %){second}")
+                f"{self.width * self.height} pixels ({share:.1f} %){texture}{second}")
 
     def line(self) -> str:
         total = sum(self.rays.values())

@@ -71,14 +71,14 @@ class WhittedResponse:
                                transmit_dir=d, refracts=mi.Bool(False))
 
 
-def ask(function, si, ray, active):
-    """One virtual call of ``function(bsdf, si, active)`` over the BSDFs ``ray`` hit at ``si``
-    (in scalar variants a plain call; None at a miss, where si.bsdf() would crash)."""
+def ask(function, si, ray, active, *args):
+    """One virtual call of ``function(bsdf, si, active, *args)`` over the BSDFs ``ray`` hit at
+    ``si`` (in scalar variants a plain call; None at a miss, where si.bsdf() would crash)."""
     if dr.is_jit_v(mi.Float):
-        return dr.dispatch(si.bsdf(ray), function, si, active)
+        return dr.dispatch(si.bsdf(ray), function, si, active, *args)
     if not active:
         return None
-    return function(si.bsdf(ray), si, active)
+    return function(si.bsdf(ray), si, active, *args)
 
 
 def is_ours(bsdf) -> bool:

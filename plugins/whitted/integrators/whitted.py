@@ -93,7 +93,7 @@ from dataclasses import dataclass
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from .. import footprint, params
 from ..bsdfs.response import WhittedResponse, ask, response_of, shadow_filter_of
 from ..effects import effects_of
 from ..raykinds import RAY_KINDS, RayKind
@@ -103,6 +103,7 @@ MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the ligh
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
 SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
 OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
+VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
 
 
 # ---- Masks and counters that read the same in the scalar and the JIT variants -------------------
@@ -170,6 +171,7 @@ class Branch:
     """A child branch waiting in a pending slot."""
     ray: mi.Ray3f            # where it goes (origin, direction, time, wavelengths)
     throughput: mi.Color3f   # beta: the product of the branch weights from the camera
+    cone: footprint.Cone | None = None  # its footprint (only when footprints are measured)
 
 
 @dataclass
@@ -183,6 +185,8 @@ class TreeWalk:
     pending: list            # Branch per depth 1 .. max_depth - 1: the child kept for later
     pending_mask: mi.UInt32  # bit k: pending[k] holds a child
     rays: list               # mi.UInt32 per RayKind: rays cast so far
+    cone: footprint.Cone | None = None  # the followed ray's footprint (when measured)
+    rate: mi.Float | None = None        # the largest texture rate its visible hits had
 
 
 @dataclass
@@ -202,6 +206,8 @@ def keep_pending(walk: TreeWalk, branch: Branch, keep) -> None:
         here = keep & (walk.depth == k + 1)
         slot.ray = dr.select(here, branch.ray, slot.ray)
         slot.throughput = dr.select(here, branch.throughput, slot.throughput)
+        if slot.cone is not None:
+            slot.cone = dr.select(here, branch.cone, slot.cone)
     walk.pending_mask = walk.pending_mask | dr.select(keep, mi.UInt32(1) << (walk.depth - 1), 0)
 
 
@@ -212,6 +218,8 @@ def resume_deepest(walk: TreeWalk, resume) -> None:
         take = resume & (((walk.pending_mask >> k) & 1) != 0)
         walk.ray = dr.select(take, slot.ray, walk.ray)
         walk.throughput = dr.select(take, slot.throughput, walk.throughput)
+        if slot.cone is not None:
+            walk.cone = dr.select(take, slot.cone, walk.cone)
         walk.depth = dr.select(take, k + 2, walk.depth)
         deepest = dr.select(take, k, deepest)
     walk.pending_mask = dr.select(resume, walk.pending_mask & ~(mi.UInt32(1) << deepest),
@@ -238,6 +246,7 @@ def define():
             self.effects = None
             self._counts = None
             self.offset_floor = 0.0
+            self.measure_footprints = False  # set by `whitted.corners` for its first pass
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def prepare(self, scene):
@@ -338,9 +347,15 @@ def define():
             transmits = fx.refraction or fx.passthrough
             two_children = fx.reflection and transmits  # only then is a child ever kept pending
             floor = self.offset_floor
+            # The footprint rule's measure (`whitted.footprint`), on camera rays with differentials
+            measuring = self.measure_footprints and fx.textures and isinstance(ray, mi.RayDifferential3f)
 
             def one_hit(walk: TreeWalk):
-                si = scene.ray_intersect(walk.ray, walk.active)
+                if measuring:  # the shading normal's derivatives give the surface's curvature
+                    si = scene.ray_intersect(walk.ray, mi.RayFlags.All | mi.RayFlags.dNSdUV, False,
+                                             walk.active)
+                else:
+                    si = scene.ray_intersect(walk.ray, walk.active)
                 hit = walk.active & si.is_valid()
 
                 # ---- Rays that leave the scene ----
@@ -359,18 +374,27 @@ def define():
                     walk.radiance += dr.select(shaded, walk.throughput * local, 0.0)
                     walk.rays[RayKind.SHADOW] += shadow_rays
 
+                # ---- The footprint rule: how many texture cells this pixel covers here ----
+                mirror_cone = through_cone = None
+                if measuring:
+                    reach, width_here = footprint.on_surface(walk.cone, si)
+                    visible = hit & (dr.max(walk.throughput) >= VISIBLE)
+                    walk.rate = dr.maximum(walk.rate, ask(footprint.bsdf_rate, si, walk.ray, visible, reach))
+                    mirror_cone = footprint.bent(width_here, walk.cone.spread, si, True)
+                    through_cone = footprint.bent(width_here, walk.cone.spread, si, response.refracts)
+
                 # ---- Children: the mirror and the transmitted branch ----
                 deeper = hit & (walk.depth < self.max_depth)
                 reflected = dr.zeros(mi.Bool, dr.width(hit)) if is_jit() else False
                 transmitted = reflected
                 if fx.reflection:
                     mirror = Branch(spawn(si, response.reflect_dir, floor),
-                                    walk.throughput * response.reflect_weight)
+                                    walk.throughput * response.reflect_weight, mirror_cone)
                     reflected = deeper & dr.any(mirror.throughput > self.min_weight)
                     walk.rays[RayKind.REFLECTED] += one_if(reflected)
                 if transmits:
                     through = Branch(spawn(si, response.transmit_dir, floor),
-                                     walk.throughput * response.transmit_weight)
+                                     walk.throughput * response.transmit_weight, through_cone)
                     transmitted = deeper & dr.any(through.throughput > self.min_weight)
                     walk.rays[RayKind.REFRACTED] += one_if(transmitted & response.refracts)
                     walk.rays[RayKind.PASSTHROUGH] += one_if(transmitted & negate(response.refracts))
@@ -381,10 +405,14 @@ def define():
                 if transmits:
                     walk.ray = dr.select(transmitted, through.ray, walk.ray)
                     walk.throughput = dr.select(transmitted, through.throughput, walk.throughput)
+                    if measuring:
+                        walk.cone = dr.select(transmitted, through.cone, walk.cone)
                 if fx.reflection:
                     follow = reflected & negate(transmitted)
                     walk.ray = dr.select(follow, mirror.ray, walk.ray)
                     walk.throughput = dr.select(follow, mirror.throughput, walk.throughput)
+                    if measuring:
+                        walk.cone = dr.select(follow, mirror.cone, walk.cone)
                 going_on = reflected | transmitted
                 walk.depth = dr.select(going_on, walk.depth + 1, walk.depth)
 
@@ -398,7 +426,12 @@ def define():
 
             width = dr.width(ray.d.x) if is_jit() else 1
             slots = self.max_depth - 1 if two_children else 0  # children kept at depths 1 .. max_depth - 1
-            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Color3f(0.0), width))
+            cone = None
+            if measuring:  # a pinhole's cone: width 0, the angle to the next pixel's ray
+                spread = dr.maximum(dr.norm(ray.d_x - ray.d), dr.norm(ray.d_y - ray.d))
+                cone = footprint.Cone(full_width(mi.Float(0.0), width), full_width(spread, width))
+            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Color3f(0.0), width),
+                           footprint.Cone(cone.width, cone.spread) if measuring else None)
             rays = [full_width(mi.UInt32(0), width) for _ in RayKind]
             rays[RayKind.CAMERA] = full_width(one_if(mi.Bool(active)), width)
             start = TreeWalk(ray=full_width(mi.Ray3f(ray), width),
@@ -406,9 +439,10 @@ def define():
                              depth=full_width(mi.UInt32(1), width),
                              radiance=full_width(mi.Color3f(0.0), width),
                              active=full_width(mi.Bool(active), width),
-                             pending=[Branch(empty.ray, empty.throughput) for _ in range(slots)],
+                             pending=[Branch(empty.ray, empty.throughput, empty.cone) for _ in range(slots)],
                              pending_mask=full_width(mi.UInt32(0), width),
-                             rays=rays)
+                             rays=rays, cone=cone,
+                             rate=full_width(mi.Float(0.0), width) if measuring else None)
             (walk,) = dr.while_loop((start,), lambda walk: walk.active, one_hit,
                                     labels=("walk",), label="whitted")
 
@@ -418,7 +452,7 @@ def define():
                     dr.scatter_reduce(dr.ReduceOp.Add, self._counts, walk.rays[kind], mi.UInt32(int(kind)))
                 else:
                     self._counts[kind] += int(walk.rays[kind])
-            return walk.radiance, mi.Bool(True), []
+            return walk.radiance, mi.Bool(True), [walk.rate] if measuring else []
 
         def aov_names(self):
             return []

@@ -11,6 +11,11 @@ truth           n = 16 (16 x 16 rays per pixel at the sub-cell centres), max_dep
                 (`whitted.supersampling`), T in 0.3, 0.1, 0.03, 0.01, 0.003
 ``recursive``   the same, recursing once more: 2 x 2 rays in sub-cells that differ from a
                 neighbouring sub-cell by more than 10 T; T in 0.1, 0.03, 0.01, 0.003
+``footprint``   the same two levels and the footprint rule (`whitted.footprint`): T in 0.3, 0.1,
+                0.03
+``corners``     Whitted's own scheme (`whitted.corners`), rays at shared pixel corners, cells split
+                where their corners differ by more than T: 2 levels (4x4), 3 levels (8x8), and 3
+                levels with the footprint rule; T in 0.3, 0.1, 0.03 (, 0.01)
 ``max_depth``   1 .. 10
 ``min_weight``  0, 1/1024, 1/256, 1/64, 1/16 (a branch lighter than this is not traced)
 ``size``        the image at 1/2, 1 and 2 times the study's size (cost only: no error)
@@ -25,8 +30,9 @@ sampler the scene names, so that "n x n" means the same sub-cell centres everywh
 size may differ from the film's but must keep its aspect ratio.
 
 It writes DIR/study.json (one row per run), DIR/study.csv, DIR/study.md (the table, and what
-adaptive supersampling saves against uniform 4 x 4) and DIR/study.png (error against time,
-log-log, one series per knob, the Pareto front marked).
+each adaptive knob buys against uniform 4 x 4, saying so plainly where it costs more) and
+DIR/study.png (error against time, log-log, one series per knob, the Pareto front marked and
+only its points labelled).
 
 The study's rooms: `whitted.study.plan` (what is run: the knobs and their values),
 `whitted.study.runs` (rendering and timing one setting, its error against the truth),
@@ -40,11 +46,11 @@ from pathlib import Path
 
 from ..errors import WhittedError
 from .plan import ADAPTIVE_N, CHECK_SIDE, PHYSICAL_SPP, SWEEPS, TRUTH, Setting, settings_of, study_size
-from .report import adaptive_saving, describe_adaptive, pareto, write_files
+from .report import adaptive_saving, against_uniform, describe_adaptive, pareto, verdict_lines, write_files
 from .runs import METRICS, Renderer, Run, check_truth, metrics_row
 
 __all__ = ["ADAPTIVE_N", "METRICS", "PHYSICAL_SPP", "SWEEPS", "TRUTH", "adaptive_saving",
-           "describe_adaptive", "pareto", "run_study"]
+           "against_uniform", "describe_adaptive", "pareto", "run_study", "verdict_lines"]
 
 
 def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/study"), repeat: int = 3,

@@ -12,9 +12,22 @@ SWEEPS = {
     "aa": [1, 2, 3, 4, 6, 8],
     "adaptive": [0.3, 0.1, 0.03, 0.01, 0.003],
     "recursive": [0.1, 0.03, 0.01, 0.003],
+    "footprint": [0.3, 0.1, 0.03],
+    "corners 4x4": [0.3, 0.1, 0.03, 0.01],
+    "corners 8x8": [0.3, 0.1, 0.03, 0.01],
+    "corners 8x8 + footprint": [0.3, 0.1, 0.03],
     "max_depth": list(range(1, 11)),
     "min_weight": [0.0, 1 / 1024, 1 / 256, 1 / 64, 1 / 16],
     "size": [0.5, 1.0, 2.0],
+}
+# What each supersampling knob renders (the others are uniform n x n from the scene's settings).
+ADAPTIVE_KNOBS = {
+    "adaptive": "neighbours, one level: 4 x 4 where a pixel's centre differs from a neighbour's by > T",
+    "recursive": "neighbours, two levels: and 2 x 2 in the sub-cells that differ by > 10 T",
+    "footprint": "neighbours, two levels, and the footprint rule (whitted.footprint)",
+    "corners 4x4": "Whitted's corners (whitted.corners), 2 levels: split where corners differ by > T",
+    "corners 8x8": "Whitted's corners, 3 levels",
+    "corners 8x8 + footprint": "Whitted's corners, 3 levels, and the footprint rule",
 }
 ADAPTIVE_N = 4
 PHYSICAL_SPP = 256  # samples per pixel of the physical model's row (path, jittered)
@@ -31,6 +44,8 @@ class Setting:
     height: int
     adaptive: float | None = None  # threshold; None: uniform n x n
     recurse: float | None = None   # adaptive's second-level threshold; None: one level
+    corners: int | None = None     # Whitted's corner scheme, this many levels (None: neighbours)
+    footprints: bool = False       # the footprint rule as well
 
 
 def study_size(film: tuple[int, int], size: str | None) -> tuple[int, int]:
@@ -59,6 +74,16 @@ def settings_of(base: Setting) -> list[tuple[str, float, Setting]]:
         runs.append(("recursive", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
                                                      base.width, base.height, threshold,
                                                      RECURSE_FACTOR * threshold)))
+    for threshold in SWEEPS["footprint"]:
+        runs.append(("footprint", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
+                                                     base.width, base.height, threshold,
+                                                     RECURSE_FACTOR * threshold, footprints=True)))
+    for knob, depth, footprints in (("corners 4x4", 2, False), ("corners 8x8", 3, False),
+                                    ("corners 8x8 + footprint", 3, True)):
+        for threshold in SWEEPS[knob]:
+            runs.append((knob, threshold, Setting(2 ** depth, base.max_depth, base.min_weight,
+                                                  base.width, base.height, threshold,
+                                                  corners=depth, footprints=footprints)))
     for depth in SWEEPS["max_depth"]:
         runs.append(("max_depth", depth, Setting(base.n, depth, base.min_weight, base.width, base.height)))
     for weight in SWEEPS["min_weight"]:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from ..files import write_whole
 from ..raykinds import RAY_KINDS
-from .plan import ADAPTIVE_N, RECURSE_FACTOR, SWEEPS, TRUTH
+from .plan import ADAPTIVE_KNOBS, ADAPTIVE_N, SWEEPS, TRUTH
 from .runs import METRICS
 
 COLUMNS = ("knob", "value", "n", "max_depth", "min_weight", "width", "height", "refined",
@@ -29,26 +29,67 @@ def pareto(rows: list[dict], metric: str = "flip") -> list[dict]:
     return front
 
 
-def adaptive_saving(rows: list[dict]) -> dict | None:
-    """The cheapest adaptive run at most as wrong (FLIP) as uniform n x n, and its share of the time."""
+def against_uniform(rows: list[dict]) -> list[dict]:
+    """Per adaptive knob: its cheapest run at most as wrong (FLIP) as uniform 4 x 4, and that
+    run's share of uniform 4 x 4's time (over 1: it costs more than uniform for that error), or
+    None where no run of the knob reaches that error."""
     uniform = [r for r in rows if r["knob"] == "aa" and r["n"] == ADAPTIVE_N]
     if not uniform:
-        return None
+        return []
     target = uniform[0]
-    good = [r for r in rows if r["knob"] in ("adaptive", "recursive") and r["flip"] <= target["flip"]]
-    if not good:
-        return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"], "adaptive": None}
-    best = min(good, key=lambda r: r["time_s"])
-    return {"uniform_time_s": target["time_s"], "uniform_flip": target["flip"],
-            "knob": best["knob"], "adaptive": best["value"], "adaptive_time_s": best["time_s"], "adaptive_flip": best["flip"],
-            "share": best["time_s"] / target["time_s"], "refined": best["refined"],
-            "pixels": best["width"] * best["height"]}
+    out = []
+    for knob in ADAPTIVE_KNOBS:
+        series = [r for r in rows if r["knob"] == knob]
+        if not series:
+            continue
+        good = [r for r in series if r["flip"] <= target["flip"]]
+        best = min(good, key=lambda r: r["time_s"]) if good else None
+        out.append({"knob": knob, "uniform_time_s": target["time_s"], "uniform_flip": target["flip"],
+                    "run": best, "share": best["time_s"] / target["time_s"] if best else None})
+    return out
+
+
+def adaptive_saving(rows: list[dict]) -> dict | None:
+    """The cheapest adaptive run (any knob) at most as wrong as uniform 4 x 4 (see
+    `against_uniform`), or {"adaptive": None, ...} where none is."""
+    verdicts = against_uniform(rows)
+    if not verdicts:
+        return None
+    reached = [v for v in verdicts if v["run"] is not None]
+    first = verdicts[0]
+    if not reached:
+        return {"uniform_time_s": first["uniform_time_s"], "uniform_flip": first["uniform_flip"],
+                "adaptive": None}
+    best = min(reached, key=lambda v: v["run"]["time_s"])
+    run = best["run"]
+    return {"uniform_time_s": best["uniform_time_s"], "uniform_flip": best["uniform_flip"],
+            "knob": best["knob"], "adaptive": run["value"], "adaptive_time_s": run["time_s"],
+            "adaptive_flip": run["flip"], "share": best["share"], "refined": run["refined"],
+            "pixels": run["width"] * run["height"]}
 
 
 def describe_adaptive(saving: dict) -> str:
-    second = (f", recursing above {RECURSE_FACTOR * saving['adaptive']:g}"
-              if saving["knob"] == "recursive" else "")
-    return f"Adaptive {ADAPTIVE_N}x{ADAPTIVE_N} at T = {saving['adaptive']:g}{second}"
+    return f"{saving['knob']} at T = {saving['adaptive']:g}"
+
+
+def verdict_lines(rows: list[dict]) -> list[str]:
+    """What each adaptive knob buys against uniform 4 x 4, in plain words."""
+    lines = []
+    for v in against_uniform(rows):
+        n = ADAPTIVE_N
+        if v["run"] is None:
+            lines.append(f"- {v['knob']}: no threshold reaches uniform {n}x{n}'s FLIP "
+                         f"({v['uniform_flip']:.4g}).")
+        elif v["share"] <= 1:
+            lines.append(f"- {v['knob']}: T = {v['run']['value']:g} reaches uniform {n}x{n}'s FLIP "
+                         f"({v['run']['flip']:.4g} <= {v['uniform_flip']:.4g}) in {100 * v['share']:.0f} % "
+                         f"of its time ({v['run']['time_s']:.3f} s against {v['uniform_time_s']:.3f} s).")
+        else:
+            lines.append(f"- {v['knob']}: costs more than uniform {n}x{n} for the same error: its "
+                         f"cheapest run that reaches it (T = {v['run']['value']:g}) takes "
+                         f"{v['share']:.2f} times as long ({v['run']['time_s']:.3f} s against "
+                         f"{v['uniform_time_s']:.3f} s).")
+    return lines
 
 
 def _cell(value, key: str) -> str:
@@ -95,18 +136,9 @@ def markdown(report: dict) -> str:
                       f"light times d0², and π d0² for the path tracer, d0 the median light distance of "
                       f"what the camera sees). Its error is the model's, not a knob's: indirect light "
                       f"against ambient, the glass's black shadow and the highlights' normalisation."]
-    saving = adaptive_saving(rows)
-    if saving:
-        lines.append("")
-        if saving["adaptive"] is None:
-            lines.append(f"No adaptive threshold reached the FLIP of uniform {ADAPTIVE_N}x{ADAPTIVE_N} "
-                         f"({saving['uniform_flip']:.4g}).")
-        else:
-            lines.append(f"{describe_adaptive(saving)} reaches the FLIP "
-                         f"of uniform {ADAPTIVE_N}x{ADAPTIVE_N} ({saving['adaptive_flip']:.4g} <= "
-                         f"{saving['uniform_flip']:.4g}) in {100 * saving['share']:.0f} % of its time "
-                         f"({saving['adaptive_time_s']:.3f} s against {saving['uniform_time_s']:.3f} s), "
-                         f"refining {saving['refined']} of {saving['pixels']} pixels.")
+    verdicts = verdict_lines(rows)
+    if verdicts:
+        lines += ["", f"Against uniform {ADAPTIVE_N}x{ADAPTIVE_N}, each adaptive knob:", "", *verdicts]
     return "\n".join(lines) + "\n"
 
 
@@ -124,11 +156,11 @@ def plot(report: dict, path: Path) -> None:
             if not series:
                 continue
             ax.plot([r["time_s"] for r in series], [max(r[metric], 1e-6) for r in series],
-                    marker="o", label=knob)
-            for r in series:
-                ax.annotate(f"{r['value']:g}", (r["time_s"], max(r[metric], 1e-6)), fontsize=7,
-                            xytext=(3, 3), textcoords="offset points")
+                    marker="o", markersize=4, label=knob)
         front = pareto(rows, metric)
+        for r in front:  # only the Pareto points are labelled; the legend names the rest
+            ax.annotate(f"{r['knob']} {r['value']:g}", (r["time_s"], max(r[metric], 1e-6)),
+                        fontsize=6.5, xytext=(4, 4), textcoords="offset points")
         ax.plot([r["time_s"] for r in front], [max(r[metric], 1e-6) for r in front], color="black",
                 linestyle="--", linewidth=1, marker="s", markerfacecolor="none", markersize=10,
                 label="Pareto front")
@@ -137,7 +169,7 @@ def plot(report: dict, path: Path) -> None:
         ax.set_xlabel("warm render time (s)")
         ax.set_ylabel(f"{label} against the truth")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=7, ncol=2)
     figure.suptitle(f"{Path(report['scene']).name} at {report['width']}x{report['height']}: "
                     f"error against time, each knob alone")
     figure.tight_layout()

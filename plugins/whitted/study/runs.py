@@ -25,6 +25,7 @@ class Run:
     rays: dict
     refined: int | None
     metrics: dict = field(default_factory=dict)  # empty for the cost-only runs
+    passes: list = field(default_factory=list)   # (rays, seconds) of each tracing kernel, warm
 
     def row(self) -> dict:
         s = self.setting
@@ -34,6 +35,7 @@ class Run:
                "rays": sum(self.rays.values())}
         row.update({key: self.metrics.get(key) for key in METRICS})
         row.update({f"rays_{kind}": self.rays.get(kind, 0) for kind in RAY_KINDS})
+        row["passes"] = [list(p) for p in self.passes]
         return row
 
 
@@ -41,16 +43,13 @@ class Renderer:
     """Renders the loaded scene at any `Setting`, timing each render."""
 
     def __init__(self, scene):
-        import drjit as dr
-        import mitsuba as mi
-
-        self.scene = scene
         from ..registry import is_plugin
 
+        self.scene = scene
         self.integrator = scene.integrator()
         if not is_plugin(self.integrator, "whitted"):
             raise WhittedError("the study needs the scene's integrator to be 'whitted'")
-        self.jit = dr.is_jit_v(mi.Float)
+        self.passes: list = []  # the last render's tracing kernels: (rays, seconds)
 
     def render(self, setting: Setting):
         """(image, seconds, compile seconds, rays, refined pixels) of one render."""
@@ -64,11 +63,21 @@ class Renderer:
             start = time.perf_counter()
             if setting.adaptive is None:
                 image = supersampling.render_uniform(self.scene, setting.n, setting.width, setting.height)
+            elif setting.corners is not None:
+                from ..corners import render_corners
+
+                rays = supersampling.prepared(self.scene, setting.n, width=setting.width,
+                                              height=setting.height)
+                result = render_corners(rays, setting.adaptive, setting.corners, setting.width,
+                                        setting.height, setting.footprints)
+                image, refined = result.image, result.split
             else:
                 result = supersampling.render_adaptive(self.scene, setting.adaptive, setting.n,
-                                                       setting.width, setting.height, setting.recurse)
+                                                       setting.width, setting.height, setting.recurse,
+                                                       footprints=setting.footprints)
                 image, refined = result.image, result.refined
             seconds = time.perf_counter() - start
+        self.passes = tracing_passes(history.kernels)
         return image, seconds, compile_seconds(history.kernels), self.integrator.ray_counts(), refined
 
     def timed(self, knob, value, setting: Setting, repeat: int, truth=None) -> tuple[Run, np.ndarray]:
@@ -76,10 +85,19 @@ class Renderer:
         image, first_s, compile_s, rays, refined = self.render(setting)
         warm = [self.render(setting)[1] for _ in range(repeat)]
         run = Run(knob, value, setting, statistics.median(warm) if warm else first_s,
-                  compile_s, rays, refined)
+                  compile_s, rays, refined, passes=self.passes)
         if truth is not None:
             run.metrics = error_metrics(truth, image)
         return run, image
+
+
+TRACING_OPS = 1000  # a kernel this large traces rays (the others sum, compare, gather)
+
+
+def tracing_passes(kernels) -> list[tuple[int, float]]:
+    """(lanes, execution seconds) of the kernels that traced rays, in launch order."""
+    return [(int(k["size"]), k.get("execution_time", 0.0) / 1000.0) for k in kernels
+            if str(k.get("type")).endswith("JIT") and k.get("operation_count", 0) > TRACING_OPS]
 
 
 def metrics_row(metrics: dict) -> dict:

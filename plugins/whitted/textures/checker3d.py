@@ -80,6 +80,10 @@ def define():
         def eval(self, si, active=True):
             return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
 
+        def footprint_rate(self, si, footprint):
+            """Cells that a footprint of this world size covers (`whitted.footprint`)."""
+            return footprint / self.scale
+
         def eval_1(self, si, active=True):
             return dr.mean(self.eval(si, active))
 

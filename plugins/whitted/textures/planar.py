@@ -53,7 +53,7 @@ bitmap's own parameters) are exposed to ``mi.traverse``; the axes are fixed at l
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from .. import footprint, params
 from . import mapping
 
 
@@ -68,8 +68,8 @@ def define():
             hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if "max" in props else [1, 1]
             self.min = params.opaque(mi.Point2f(float(lo[0]), float(lo[1])))  # (a1, b1)
             self.max = params.opaque(mi.Point2f(float(hi[0]), float(hi[1])))  # (a2, b2)
-            self._check_range()
             self.image = params.image(props, "planar")
+            self._check_range()
             params.reject_unknown(props, "planar")
 
         def _check_range(self):
@@ -77,6 +77,12 @@ def define():
             if not (hi[0] != lo[0] and hi[1] != lo[1]):
                 params.fail("planar", "max", "must differ from 'min' in both coordinates "
                                              f"(min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))")
+            width, height = footprint.resolution(self.image)
+            self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
+
+        def footprint_rate(self, si, reach):
+            """Texels that a footprint of this world size covers (`whitted.footprint`)."""
+            return reach * self.texels_per_unit
 
         def corners(self):
             """((a1, b1), (a2, b2)) as Python floats."""
