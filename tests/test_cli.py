@@ -209,3 +209,25 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "flip-evaluator" in lines[0] and "pip install" in lines[0]
     assert not (tmp_path / "study").exists()
+
+
+def test_specialising_changes_the_kernel_not_the_image(llvm):
+    """specialize false compiles every section whatever the scene (for measuring what the
+    Effects save): the same image, bit for bit, from a larger kernel. (Not much larger here:
+    Dr.Jit folds what a literal answer of the material switches off, such as the mirror branch
+    of a scene whose every reflectivity is 0; the sections it cannot fold stay.)"""
+    import drjit as dr
+    import mitsuba as mi
+
+    from whitted.loading import load_scene
+    from whitted.timing import kernel_history
+
+    images, ops = [], []
+    for specialize in (True, False):
+        scene = load_scene(SCENES / "stages" / "04_shadows.xml", {"width": 24, "height": 24})
+        scene.integrator().specialize = specialize
+        with kernel_history() as history:
+            images.append(np.array(mi.render(scene)))
+        ops.append(max(k["operation_count"] for k in history.kernels if str(k["type"]).endswith("JIT")))
+    assert np.array_equal(images[0], images[1])
+    assert ops[1] > ops[0] + 50

@@ -144,3 +144,12 @@ def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted") -> E
         passthrough="passthrough" in found,
         textures="textures" in found,
     )
+
+
+def everything(found: Effects, *, shadows: bool = True, shadow_mode: str = "tinted") -> Effects:
+    """An Effects record with every section on (the integrator's ``specialize`` false): what the
+    kernel would be if it were not specialised to the scene. Only the integrator's own settings
+    (shadows off, opaque shadows) still switch sections off, as they change the image."""
+    return Effects(lights=found.lights, local=True, specular=True, shadows=shadows,
+                   tinted_shadows=shadows and shadow_mode == "tinted", reflection=True,
+                   refraction=True, passthrough=True, textures=True)

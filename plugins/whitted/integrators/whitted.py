@@ -42,6 +42,14 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - A branch whose weight is at most this in every channel is not traced (0: every non-zero
      branch is).
    - 0
+ * - specialize
+   - boolean
+   - Compile only the kernel sections the scene calls for (its `Effects`). false compiles every
+     section whatever the scene (the same image, a larger kernel): for measuring what
+     specialising saves. Dr.Jit itself folds away a section whose switch is a literal the
+     materials all answer (a mirror branch where every reflectivity is 0), so what false adds
+     is the rest.
+   - true
 
 Whitted's recursive ray tracer (1980), as in a graphics course: at every hit, the local Phong
 response to each point light (with a hard shadow ray), plus perfect-mirror, refracted and
@@ -95,7 +103,7 @@ import mitsuba as mi
 
 from .. import footprint, params
 from ..bsdfs.response import WhittedResponse, ask, response_of, shadow_filter_of
-from ..effects import effects_of
+from ..effects import effects_of, everything
 from ..raykinds import RAY_KINDS, RayKind
 
 MAX_DEPTH = 32  # pending branches are bits of one UInt32 mask, one per depth
@@ -242,6 +250,7 @@ def define():
             self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
             self.background = params.colour(props, "whitted", "background", 0.0)
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
+            self.specialize = params.boolean(props, "whitted", "specialize", True)
             params.reject_unknown(props, "whitted")
             self.effects = None
             self._counts = None
@@ -251,6 +260,9 @@ def define():
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def prepare(self, scene):
             self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode)
+            if not self.specialize:  # every section compiled in, whatever the scene calls for
+                self.effects = everything(self.effects, shadows=self.shadows,
+                                          shadow_mode=self.shadow_mode)
             self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0

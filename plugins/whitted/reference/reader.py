@@ -443,6 +443,7 @@ class Reader:
             shadows=p.boolean("shadows", True),
             shadow_mode=p.string("shadow_mode", "tinted", ("tinted", "opaque")),
             background=p.rgb("background", 0.0), min_weight=p.float("min_weight", 0.0))
+        p.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
         if it.min_weight < 0:
             self.fail(elem, "parameter 'min_weight' must be >= 0")
         p.done()
