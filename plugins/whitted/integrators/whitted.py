@@ -315,17 +315,21 @@ def define():
                 walk.segment = dr.select(walk.active, spawn_to(hit, walk.light, floor), walk.segment)
                 return (walk,)
 
+            # Most shadow rays meet nothing: a test (which stops at any hit and computes no surface)
+            # settles them; only the blocked ones walk on through what blocks them.
             segment = spawn_to(si, light, floor)
+            blocked = scene.ray_test(segment, active)
             width = dr.width(segment.o)
             start = ShadowWalk(segment=full_width(segment, width),
                                transmittance=full_width(mi.Color3f(1.0), width),
-                               active=full_width(mi.Bool(active), width),
+                               active=full_width(mi.Bool(active) & blocked, width),
                                layers=full_width(mi.UInt32(0), width),
                                cast=full_width(mi.UInt32(0), width),
                                light=full_width(mi.Point3f(light), width))
             (walk,) = dr.while_loop((start,), lambda walk: walk.active, cross_one_surface,
                                     labels=("walk",), label="whitted_shadow")
-            return walk.transmittance, walk.cast
+            # The test was the walk's first segment: each shadow ray is counted once.
+            return walk.transmittance, walk.cast + one_if(active & negate(blocked))
 
         # ---- Direct light: ambient + point lights, each behind its shadow ray ----
         def direct_light(self, scene, si, response, active):
