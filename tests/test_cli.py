@@ -231,3 +231,15 @@ def test_specialising_changes_the_kernel_not_the_image(llvm):
         ops.append(max(k["operation_count"] for k in history.kernels if str(k["type"]).endswith("JIT")))
     assert np.array_equal(images[0], images[1])
     assert ops[1] > ops[0] + 50
+
+
+def test_the_png_developed_on_the_device_is_colour_sciences_to_one_level(llvm):
+    from whitted.develop import srgb8
+    from whitted.images import to_png_bytes
+
+    rng = np.random.default_rng(7)
+    linear = rng.random((64, 48, 3), dtype=np.float32) ** 3
+    linear[0, 0] = [np.nan, np.inf, -1.0]
+    device, reference = srgb8(linear).astype(int), to_png_bytes(linear).astype(int)
+    assert np.abs(device - reference).max() <= 1 and np.mean(device == reference) > 0.999
+    assert list(device[0, 0]) == [0, 255, 0]

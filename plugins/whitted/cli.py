@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -177,9 +178,11 @@ def command_render(args) -> int:
                                        recurse=args.recurse, integrator=args.integrator,
                                        progress=bar.step, corners=args.corners,
                                        footprints=args.footprints)
+            started = time.perf_counter()
             exr, png = save_render(path, image, stats.metadata(scene))
+            written = time.perf_counter() - started
             bar.step(f"wrote {exr.name} and {png.name}")
-            bar.write(f"wrote {exr} and {png}\n{stats.line()}")
+            bar.write(f"wrote {exr} and {png} ({written:.2f} s)\n{stats.line()}")
     return 0
 
 

@@ -30,9 +30,11 @@ def check_folder(path: str | os.PathLike, what: str) -> Path:
     return folder
 
 
-def write_whole(writers: dict[Path, Callable[[Path], None]], what: str | None = None) -> list[Path]:
-    """Write each ``path`` by calling ``writers[path](temporary path)``, then rename them all into
-    place. An OSError becomes one `WhittedError` line naming ``what`` (or the file)."""
+def write_whole(writers: dict[Path, Callable[[Path], None]], what: str | None = None,
+                parallel: bool = False) -> list[Path]:
+    """Write each ``path`` by calling ``writers[path](temporary path)`` (each on its own thread
+    with ``parallel``), then rename them all into place. An OSError becomes one `WhittedError`
+    line naming ``what`` (or the file)."""
     temps: dict[Path, Path] = {}
     try:
         for path in writers:
@@ -40,8 +42,15 @@ def write_whole(writers: dict[Path, Callable[[Path], None]], what: str | None = 
             fd, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
             os.close(fd)
             temps[path] = Path(temp)
-        for path, write in writers.items():
-            write(temps[Path(path)])
+        if parallel and len(writers) > 1:
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(len(writers)) as pool:
+                for done in [pool.submit(write, temps[Path(path)]) for path, write in writers.items()]:
+                    done.result()  # raises what the writer raised
+        else:
+            for path, write in writers.items():
+                write(temps[Path(path)])
         umask = os.umask(0)
         os.umask(umask)
         for path, temp in temps.items():  # mkstemp makes files private (0600): the usual mode

@@ -56,13 +56,17 @@ def to_png_bytes(linear_rgb: np.ndarray) -> np.ndarray:
 
 # ---- PNG and JPEG (Pillow) ---------------------------------------------------------------------
 
-def write_png(path: str | os.PathLike, pixels: np.ndarray) -> None:
+PNG_LEVEL = 1  # zlib's fastest: a render's PNG is a preview, its EXR the data
+
+
+def write_png(path: str | os.PathLike, pixels: np.ndarray, level: int = PNG_LEVEL) -> None:
     """Write an (H, W, 3) or (H, W, 4) uint8 array as a PNG file marked sRGB."""
     from PIL import Image, PngImagePlugin
 
     info = PngImagePlugin.PngInfo()
     info.add(b"sRGB", b"\x00")  # rendering intent: perceptual
-    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(path, format="PNG", pnginfo=info)
+    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(path, format="PNG", pnginfo=info,
+                                                                       compress_level=level)
 
 
 def read_png(path: str | os.PathLike) -> np.ndarray:
@@ -183,8 +187,16 @@ def output_paths(path: str | os.PathLike) -> tuple[Path, Path]:
 
 def save_render(path: str | os.PathLike, rgb: np.ndarray,
                 metadata: dict[str, str] | None = None) -> tuple[Path, Path]:
-    """Write ``rgb`` (H, W, 3, linear) as EXR and PNG beside ``path``; returns both paths."""
+    """Write ``rgb`` (H, W, 3, linear) as EXR and PNG beside ``path``; returns both paths.
+
+    Both come from the one float32 buffer: the PNG's 8-bit pixels are developed from it
+    (`whitted.develop`), and the two files are encoded at once, each on its own thread (both
+    encoders are C code)."""
+    from .develop import srgb8
+
     exr_path, png_path = output_paths(path)
+    rgb = np.ascontiguousarray(rgb, dtype=np.float32)
+    pixels = srgb8(rgb)
     write_whole({exr_path: lambda temp: encode_exr(temp, rgb, metadata),
-                 png_path: lambda temp: write_png(temp, to_png_bytes(rgb))}, what=str(path))
+                 png_path: lambda temp: write_png(temp, pixels)}, what=str(path), parallel=True)
     return exr_path, png_path
