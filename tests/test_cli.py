@@ -211,6 +211,36 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
     assert not (tmp_path / "study").exists()
 
 
+# ---- Large renders -------------------------------------------------------------------------------
+
+def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch):
+    """A film larger than a strip of camera rays is rendered strip by strip (film crop windows);
+    the ray counts are those of the render in one piece, and so is the image up to rounding: a
+    crop window's camera computes its rays through its own sample-to-camera matrix, which moves
+    a ray's direction by up to 1 float32 ulp (6e-8), and an edge or a texel boundary on the
+    floor turns that into up to 1e-3 in a few pixels (measured: 5.5e-4 at 1 spp, 2.2e-5 at 4)."""
+    import whitted.render as render
+
+    one, one_stats = render.render_file(SCENES / "brief.xml", size="40x30")
+    monkeypatch.setattr(render, "TILE_SAMPLES", 40 * 4 * 7)  # 7 rows of 40 pixels at 4 spp
+    lines = []
+    strips, strip_stats = render.render_file(SCENES / "brief.xml", size="40x30",
+                                             progress=lambda line, **_: lines.append(line))
+    assert [line for line in lines if line.startswith("strip")][-1] == "strip 5 of 5"
+    difference = np.abs(one - strips).max(axis=-1)
+    assert difference.max() <= 1e-3 and np.mean(difference <= 1e-6) >= 0.85
+    assert one_stats.rays == strip_stats.rays
+
+
+def test_a_render_that_cannot_fit_in_memory_is_refused_before_rendering(tmp_path):
+    result = whitted("render", STAGE, "--size", "4096x4096", "--aa", "4", "-o", tmp_path / "big.exr",
+                     cwd=tmp_path, env={"WHITTED_FAKE_AVAILABLE_MEMORY": str(1 << 30)})
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "needs about" in lines[0] and "GB are available" in lines[0]
+    assert not list(tmp_path.glob("big*"))
+
+
 def test_specialising_changes_the_kernel_not_the_image(llvm):
     """specialize false compiles every section whatever the scene (for measuring what the
     Effects save): the same image, bit for bit, from a larger kernel. (Not much larger here:

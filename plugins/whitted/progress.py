@@ -33,11 +33,13 @@ class Progress:
         if self.bar is not None:
             self.bar.set_postfix_str(label)
 
-    def step(self, label: str) -> None:
-        self.done += 1
+    def step(self, label: str, count: bool = True) -> None:
+        """A step done (``count`` False: progress within one, such as a strip of a render)."""
+        self.done += int(count)
         if self.bar is not None:
-            self.bar.set_postfix_str(label, refresh=False)
-            self.bar.update(1)
+            self.bar.set_postfix_str(label, refresh=not count)
+            if count:
+                self.bar.update(1)
         elif self.enabled:
             now = time.perf_counter()
             if now - self.last >= self.min_seconds:

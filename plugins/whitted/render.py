@@ -21,6 +21,7 @@ The options are scene parameters where the scene declares them: ``size`` sets th
 from __future__ import annotations
 
 import math
+import os
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -36,6 +37,10 @@ from .timing import compile_seconds, kernel_history
 
 MAX_PIXELS = 1 << 26   # 67 M pixels: refused before anything is allocated
 MAX_SAMPLES = 1 << 31  # camera rays of one render: Dr.Jit indexes arrays with 32-bit integers
+TILE_SAMPLES = 1 << 23  # camera rays of one tile: a larger render goes in strips of the film
+TILE_BYTES = 100        # bytes one camera ray of a tile holds at most while it is traced (measured ~40)
+IMAGE_BYTES = 24        # bytes a pixel holds: float32 RGB, the PNG's 8 bits, and the EXR encoder's
+BASE_BYTES = 600 << 20  # Python, Mitsuba, Dr.Jit and the scene, before the first render
 SIZE_NAMES = (("width", "height"), ("resx", "resy"))  # <default> names of the film's size
 
 
@@ -168,6 +173,7 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
         raise WhittedError(f"{scene_path}: {width}x{height} pixels x {spp} spp = {width * height * spp} "
                            f"camera rays is more than the {MAX_SAMPLES} one render allows")
     check_sampler(scene, request)
+    check_memory(scene_path, width, height, spp)
     if progress:
         progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
 
@@ -176,8 +182,7 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
     try:
         with kernel_history() as history:
             if request.adaptive is None:
-                image = np.array(mi.render(scene, integrator=renderer, spp=request.spp or 0),
-                                 dtype=np.float32)
+                image, tiled = render_in_strips(scene, renderer, spp, request.spp or 0, ours, progress)
             else:
                 from .supersampling import render_adaptive
 
@@ -211,7 +216,10 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
     if progress:
         progress(f"rendered {Path(scene_path).name} ({render_s:.2f} s)")
     spp = spp if refined is None else side * side
-    rays = renderer.ray_counts() if ours else {"camera": width * height * spp}
+    if request.adaptive is None and ours:
+        rays = tiled
+    else:
+        rays = renderer.ray_counts() if ours else {"camera": width * height * spp}
     stats = RenderStats(width=width, height=height, spp=spp, engine=chosen, load_s=load_s,
                         compile_s=compile_seconds(history.kernels), render_s=render_s, rays=rays,
                         integrator="whitted" if ours else plugin_name(renderer),
@@ -219,6 +227,83 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                         recurse=request.recurse, split=split, corners=request.corners,
                         for_texture=for_texture)
     return image[..., :3], stats
+
+
+def available_memory() -> int | None:
+    """Bytes of memory the machine can still give (Linux' MemAvailable), or None where unknown.
+
+    WHITTED_FAKE_AVAILABLE_MEMORY (bytes) pretends the machine has that much: it exists so that
+    the refusal can be tested on a machine with plenty."""
+    fake = os.environ.get("WHITTED_FAKE_AVAILABLE_MEMORY")
+    if fake:
+        return int(fake)
+    try:
+        with open("/proc/meminfo") as stream:
+            for line in stream:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def memory_needed(width: int, height: int, spp: int) -> int:
+    """About the most memory a render of this size holds at once: the image and its files,
+    one strip's rays, and what the process holds before it renders."""
+    strip = min(width * height * spp, max(TILE_SAMPLES, width * spp))
+    return width * height * IMAGE_BYTES + strip * TILE_BYTES + BASE_BYTES
+
+
+def check_memory(scene_path, width: int, height: int, spp: int) -> None:
+    """Refuse, before rendering, a render that cannot fit in the machine's memory."""
+    needed, available = memory_needed(width, height, spp), available_memory()
+    if available is not None and needed > available:
+        raise WhittedError(f"{scene_path}: {width}x{height} pixels at {spp} spp needs about "
+                           f"{needed / 2**30:.1f} GB of memory, and {available / 2**30:.1f} GB are "
+                           f"available: render it smaller, or with fewer samples")
+
+
+def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, progress=None):
+    """``mi.render`` of the whole film, in strips of rows (film crop windows) of at most
+    `TILE_SAMPLES` camera rays each, into one float32 image: the memory of a render is then the
+    image's and one strip's, however large the film. Returns (image (H, W, 3), the whitted
+    integrator's ray counts summed over the strips, or {})."""
+    import drjit as dr
+    import mitsuba as mi
+
+    film = scene.sensors()[0].film()
+    width, height = (int(v) for v in film.crop_size())
+    rows = max(1, TILE_SAMPLES // (width * spp))
+    if rows >= height:  # one piece
+        image = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)[..., :3]
+        return image, renderer.ray_counts() if ours else {}
+    # The crop window is set through the sensor, so that its camera transforms follow the film.
+    params = mi.traverse(scene.sensors()[0])
+    offset = mi.ScalarPoint2u(params["film.crop_offset"])
+    size = mi.ScalarVector2u(params["film.crop_size"])
+    image = np.empty((height, width, 3), dtype=np.float32)
+    counts: dict[str, int] = {}
+    strips = (height + rows - 1) // rows
+    try:
+        for k, top in enumerate(range(0, height, rows)):
+            params["film.crop_offset"] = mi.ScalarPoint2u(offset[0], offset[1] + top)
+            params["film.crop_size"] = mi.ScalarVector2u(width, min(rows, height - top))
+            params.update()
+            strip = mi.render(scene, integrator=renderer, spp=spp_asked)
+            image[top:top + rows] = np.array(strip, dtype=np.float32)[..., :3]
+            del strip
+            if ours:
+                for kind, count in renderer.ray_counts().items():
+                    counts[kind] = counts.get(kind, 0) + count
+            if renderer.should_stop():
+                break
+            if progress:
+                progress(f"strip {k + 1} of {strips}", count=False)
+    finally:
+        params["film.crop_offset"], params["film.crop_size"] = offset, size
+        params.update()
+        dr.flush_malloc_cache()
+    return image, counts
 
 
 def render_reference(scene_path, request: Request, progress=None):
