@@ -38,7 +38,7 @@ from .errors import WhittedError
 
 def parser() -> argparse.ArgumentParser:
     main = argparse.ArgumentParser(prog="whitted", description="A classic Whitted ray tracer on Mitsuba 3.")
-    main.add_argument("--version", action="version", version=version_line())
+    main.add_argument("--version", action=VersionAction, help="show the versions and exit")
     commands = main.add_subparsers(dest="command", required=True)
 
     render = commands.add_parser("render", help="render scenes to EXR + PNG")
@@ -110,6 +110,18 @@ def parser() -> argparse.ArgumentParser:
                        help="samples per pixel of the path tracer's row (what Whitted's model leaves "
                             "out); 0 leaves it out")
     return main
+
+
+class VersionAction(argparse.Action):
+    """``--version``: the versions are looked up only when asked (reading the installed packages'
+    metadata costs ~0.07 s, on every command if done while building the parser)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version_line())
+        parser.exit()
 
 
 def version_line() -> str:

@@ -104,9 +104,15 @@ def read_png(path: str | os.PathLike) -> np.ndarray:
 # ---- EXR (OpenEXR) -----------------------------------------------------------------------------
 
 def encode_exr(path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str] | None = None) -> None:
-    """Write linear RGB (H, W, 3) as a float32 EXR file, ``metadata`` as string header attributes."""
+    """Write linear RGB (H, W, 3) as a float32 EXR file (ZIP, lossless), ``metadata`` as string
+    header attributes. The encoder may compress its blocks on every core the process may use
+    (at 1200x1200 on 2 cores it is 0.25 to 0.3 s either way: ZIP is most of a render's file time;
+    uncompressed would be 0.03 s and twice the size)."""
     import OpenEXR
 
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if OpenEXR.global_thread_count() < cores:
+        OpenEXR.set_global_thread_count(cores)
     pixels = np.ascontiguousarray(rgb, dtype=np.float32)
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     header.update({key: str(value) for key, value in (metadata or {}).items()})
