@@ -213,22 +213,29 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
 
 # ---- Large renders -------------------------------------------------------------------------------
 
-def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch):
-    """A film larger than a strip of camera rays is rendered strip by strip (film crop windows);
-    the ray counts are those of the render in one piece, and so is the image up to rounding: a
-    crop window's camera computes its rays through its own sample-to-camera matrix, which moves
-    a ray's direction by up to 1 float32 ulp (6e-8), and an edge or a texel boundary on the
-    floor turns that into up to 1e-3 in a few pixels (measured: 5.5e-4 at 1 spp, 2.2e-5 at 4)."""
+@pytest.mark.parametrize("crop_windows", [False, True], ids=["camera rays", "crop windows"])
+def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_windows):
+    """A film larger than a strip of camera rays is rendered strip by strip: the whitted
+    integrator at the sub-cell centres casts each strip's rays itself (one kernel for every
+    strip), anything else goes through film crop windows. The ray counts are those of the render
+    in one piece, and so is the image up to rounding: a crop window's camera computes its rays
+    through its own sample-to-camera matrix, which moves a ray's direction by up to 1 float32 ulp
+    (6e-8), and an edge or a texel boundary on the floor turns that into up to 1e-3 in a few
+    pixels (measured: 5.5e-4 at 1 spp, 2.2e-5 at 4; the camera rays' strips: 2.4e-7)."""
     import whitted.render as render
 
     one, one_stats = render.render_file(SCENES / "brief.xml", size="40x30")
     monkeypatch.setattr(render, "TILE_SAMPLES", 40 * 4 * 7)  # 7 rows of 40 pixels at 4 spp
+    if crop_windows:
+        monkeypatch.setattr(render, "at_sub_cell_centres", lambda sensor, spp: False)
     lines = []
     strips, strip_stats = render.render_file(SCENES / "brief.xml", size="40x30",
                                              progress=lambda line, **_: lines.append(line))
     assert [line for line in lines if line.startswith("strip")][-1] == "strip 5 of 5"
     difference = np.abs(one - strips).max(axis=-1)
     assert difference.max() <= 1e-3 and np.mean(difference <= 1e-6) >= 0.85
+    if not crop_windows:
+        assert difference.max() <= 1e-6
     assert one_stats.rays == strip_stats.rays
 
 

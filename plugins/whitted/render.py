@@ -264,10 +264,16 @@ def check_memory(scene_path, width: int, height: int, spp: int) -> None:
 
 
 def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, progress=None):
-    """``mi.render`` of the whole film, in strips of rows (film crop windows) of at most
-    `TILE_SAMPLES` camera rays each, into one float32 image: the memory of a render is then the
-    image's and one strip's, however large the film. Returns (image (H, W, 3), the whitted
-    integrator's ray counts summed over the strips, or {})."""
+    """``mi.render`` of the whole film, in strips of rows of at most `TILE_SAMPLES` camera rays
+    each, into one float32 image: the memory of a render is then the image's and one strip's,
+    however large the film. Returns (image (H, W, 3), the whitted integrator's ray counts summed
+    over the strips, or {}).
+
+    A strip is a film crop window, except where the whitted integrator renders n x n samples at
+    the sub-cell centres through a box filter (the scenes' own set-up): a crop window's offset
+    is a constant of Mitsuba's kernel, so every strip would compile its own (0.7 s each: 90 s of
+    an 8192x8192 4x4 render), and `whitted.supersampling`'s camera rays, the same rays with the
+    pixels as data, serve every strip with one kernel."""
     import drjit as dr
     import mitsuba as mi
 
@@ -277,13 +283,15 @@ def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, prog
     if rows >= height:  # one piece
         image = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)[..., :3]
         return image, renderer.ray_counts() if ours else {}
+    strips = (height + rows - 1) // rows
+    if ours and at_sub_cell_centres(scene.sensors()[0], spp):
+        return strips_of_camera_rays(scene, renderer, spp, rows, strips, progress)
     # The crop window is set through the sensor, so that its camera transforms follow the film.
     params = mi.traverse(scene.sensors()[0])
     offset = mi.ScalarPoint2u(params["film.crop_offset"])
     size = mi.ScalarVector2u(params["film.crop_size"])
     image = np.empty((height, width, 3), dtype=np.float32)
     counts: dict[str, int] = {}
-    strips = (height + rows - 1) // rows
     try:
         for k, top in enumerate(range(0, height, rows)):
             params["film.crop_offset"] = mi.ScalarPoint2u(offset[0], offset[1] + top)
@@ -304,6 +312,36 @@ def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, prog
         params.update()
         dr.flush_malloc_cache()
     return image, counts
+
+
+def at_sub_cell_centres(sensor, spp: int) -> bool:
+    """Whether ``mi.render``'s samples are the n x n sub-cell centres of each pixel of the whole
+    film, box-filtered: a stratified sampler without jitter, a box filter, no crop window."""
+    film, sampler = sensor.film(), sensor.sampler()
+    side = math.isqrt(spp)
+    return (side * side == spp and sampler.class_name() == "StratifiedSampler"
+            and "jitter = 0" in str(sampler) and film.rfilter().class_name() == "BoxFilter"
+            and tuple(film.crop_offset()) == (0, 0) and tuple(film.crop_size()) == tuple(film.size()))
+
+
+def strips_of_camera_rays(scene, renderer, spp: int, rows: int, strips: int, progress=None):
+    """`render_in_strips` for the whitted integrator at the sub-cell centres: each strip's pixels
+    are traced by `whitted.supersampling.CameraRays` (one kernel for all strips)."""
+    from .supersampling import prepared, render_pixels
+
+    width, height = (int(v) for v in scene.sensors()[0].film().size())
+    side = math.isqrt(spp)
+    rays = prepared(scene, side, integrator=renderer)
+    image = np.empty((height, width, 3), dtype=np.float32)
+    for k, top in enumerate(range(0, height, rows)):
+        ys, xs = np.mgrid[top:min(height, top + rows), 0:width]
+        image[top:top + rows] = render_pixels(rays, xs.ravel(), ys.ravel(), side,
+                                              seed=top * width * spp).reshape(-1, width, 3)
+        if renderer.should_stop():
+            break
+        if progress:
+            progress(f"strip {k + 1} of {strips}", count=False)
+    return image, renderer.ray_counts()
 
 
 def render_reference(scene_path, request: Request, progress=None):
