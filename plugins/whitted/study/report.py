@@ -158,8 +158,13 @@ def plot(report: dict, path: Path) -> None:
             ax.plot([r["time_s"] for r in series], [max(r[metric], 1e-6) for r in series],
                     marker="o", markersize=4, label=knob)
         front = pareto(rows, metric)
+        labelled: list[tuple[float, float]] = []
         for r in front:  # only the Pareto points are labelled; the legend names the rest
-            ax.annotate(f"{r['knob']} {r['value']:g}", (r["time_s"], max(r[metric], 1e-6)),
+            at = (math.log10(r["time_s"]), math.log10(max(r[metric], 1e-6)))
+            if any(abs(at[0] - x) < 0.12 and abs(at[1] - y) < 0.06 for x, y in labelled):
+                continue  # a label there already: this one would be written on top of it
+            labelled.append(at)
+            ax.annotate(f"{r['knob']} {r['value']:.3g}", (r["time_s"], max(r[metric], 1e-6)),
                         fontsize=6.5, xytext=(4, 4), textcoords="offset points")
         ax.plot([r["time_s"] for r in front], [max(r[metric], 1e-6) for r in front], color="black",
                 linestyle="--", linewidth=1, marker="s", markerfacecolor="none", markersize=10,
