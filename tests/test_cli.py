@@ -280,3 +280,24 @@ def test_the_png_developed_on_the_device_is_colour_sciences_to_one_level(llvm):
     device, reference = srgb8(linear).astype(int), to_png_bytes(linear).astype(int)
     assert np.abs(device - reference).max() <= 1 and np.mean(device == reference) > 0.999
     assert list(device[0, 0]) == [0, 255, 0]
+
+
+@pytest.mark.parametrize("buffered", [True, False], ids=["buffered", "unbuffered"])
+def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path, buffered):
+    """`whitted compare A B | head`: when the reader has gone, the report has nowhere to go; the
+    command stops without a traceback (from a print, or from the flush at exit when stdout is
+    buffered), with the status a shell gives a process ended by SIGPIPE."""
+    from whitted.images import encode_exr
+
+    rng = np.random.default_rng(3)
+    for name in ("a", "b"):
+        encode_exr(tmp_path / f"{name}.exr", rng.random((8, 8, 3), dtype=np.float32))
+    env = {key: value for key, value in os.environ.items() if key != "PYTHONUNBUFFERED"}
+    if not buffered:
+        env["PYTHONUNBUFFERED"] = "1"
+    # `true` exits at once, long before Python has started: every write finds the pipe closed.
+    command = f"{sys.executable} -m whitted.cli compare a.exr b.exr | true; echo status ${{PIPESTATUS[0]}} >&2"
+    result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, cwd=tmp_path,
+                            env=env, timeout=300)
+    assert "Traceback" not in result.stderr and "Exception ignored" not in result.stderr, result.stderr
+    assert result.stderr.strip().splitlines()[-1] == "status 141"

@@ -351,13 +351,20 @@ def main(argv: list[str] | None = None) -> int:
         warnings.simplefilter("always", RuntimeWarning)
         warnings.showwarning = _show_warning
         try:
-            return COMMANDS[args.command](args)
+            status = COMMANDS[args.command](args)
+            sys.stdout.flush()  # here, where a reader that went away is caught, not at exit
+            return status
         except WhittedError as exc:
             print(f"whitted: error: {exc}", file=sys.stderr)
             return 2
         except KeyboardInterrupt:
             print("whitted: interrupted", file=sys.stderr)
             return 130
+        except BrokenPipeError:  # the reader went away (`whitted compare ... | head -3`): stop quietly
+            import os
+
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit's flush
+            return 141  # as a shell reports a process ended by SIGPIPE
 
 
 if __name__ == "__main__":
