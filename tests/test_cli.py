@@ -301,3 +301,22 @@ def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path, buffered):
                             env=env, timeout=300)
     assert "Traceback" not in result.stderr and "Exception ignored" not in result.stderr, result.stderr
     assert result.stderr.strip().splitlines()[-1] == "status 141"
+
+
+def test_ctrl_c_inside_a_drjit_loop_is_an_interruption_not_a_failure(llvm, monkeypatch):
+    """Where Python code runs inside a Dr.Jit loop (a scalar variant's loop body), Ctrl-C comes
+    out of the loop as a RuntimeError whose cause is the KeyboardInterrupt: it must end the
+    render as an interruption (exit 130), not as "rendering failed" (exit 2)."""
+    import drjit as dr
+    import mitsuba as mi
+
+    import whitted.render as render
+
+    def interrupted(*args, **kwargs):
+        def body(i):
+            raise KeyboardInterrupt
+        dr.while_loop((mi.UInt32(0),), lambda i: i < 3, body, mode="evaluated")
+
+    monkeypatch.setattr(render, "render_in_strips", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        render.render_file(SCENES / "brief.xml", size="8x8")

@@ -206,6 +206,10 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                     image, refined, split = result.image, result.refined, result.split
                     for_texture = result.for_texture
     except RuntimeError as exc:
+        if isinstance(exc.__cause__, KeyboardInterrupt):
+            # Ctrl-C while Python code ran inside a Dr.Jit loop (scalar variants run its body in
+            # Python), which reports it as its own RuntimeError: an interruption all the same.
+            raise KeyboardInterrupt from None
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
     if renderer.should_stop():
@@ -273,14 +277,15 @@ def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, prog
     the sub-cell centres through a box filter (the scenes' own set-up): a crop window's offset
     is a constant of Mitsuba's kernel, so every strip would compile its own (0.7 s each: 90 s of
     an 8192x8192 4x4 render), and `whitted.supersampling`'s camera rays, the same rays with the
-    pixels as data, serve every strip with one kernel."""
+    pixels as data, serve every strip with one kernel. Scalar variants render in one piece: they
+    trace a sample at a time, block by block, and hold no wavefront."""
     import drjit as dr
     import mitsuba as mi
 
     film = scene.sensors()[0].film()
     width, height = (int(v) for v in film.crop_size())
     rows = max(1, TILE_SAMPLES // (width * spp))
-    if rows >= height:  # one piece
+    if rows >= height or not dr.is_jit_v(mi.Float):  # one piece (a scalar render holds no wavefront)
         image = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)[..., :3]
         return image, renderer.ray_counts() if ours else {}
     strips = (height + rows - 1) // rows
