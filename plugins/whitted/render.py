@@ -324,6 +324,8 @@ def at_sub_cell_centres(sensor, spp: int) -> bool:
     film, box-filtered: a stratified sampler without jitter, a box filter, no crop window."""
     film, sampler = sensor.film(), sensor.sampler()
     side = math.isqrt(spp)
+    # The stratified sampler exposes its jitter only in its description ("jitter = 0"); where
+    # that text ever changes, this answers False and the strips are crop windows: slower, right.
     return (side * side == spp and sampler.class_name() == "StratifiedSampler"
             and "jitter = 0" in str(sampler) and film.rfilter().class_name() == "BoxFilter"
             and tuple(film.crop_offset()) == (0, 0) and tuple(film.crop_size()) == tuple(film.size()))
