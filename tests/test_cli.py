@@ -228,6 +228,10 @@ def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_w
     monkeypatch.setattr(render, "TILE_SAMPLES", 40 * 4 * 7)  # 7 rows of 40 pixels at 4 spp
     if crop_windows:
         monkeypatch.setattr(render, "at_sub_cell_centres", lambda sensor, spp: False)
+    else:  # the brief's stratified sampler without jitter and box filter: the camera rays' case
+        from whitted.loading import load_scene
+
+        assert render.at_sub_cell_centres(load_scene(SCENES / "brief.xml").sensors()[0], 4)
     lines = []
     strips, strip_stats = render.render_file(SCENES / "brief.xml", size="40x30",
                                              progress=lambda line, **_: lines.append(line))
