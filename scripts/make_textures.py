@@ -3,6 +3,10 @@
 - floor.png: warm stone tiles with grout lines, 4 x 4 tiles (the planar floor texture).
 - globe.png: a made-up "planet" in latitude/longitude bands with a grid every 1/8 and a white
   north cap, so the orientation of the asin sphere mapping can be read off the render.
+- sky.exr: an environment map (latitude-longitude, linear float): a blue sky over a grey-brown
+  ground, brighter toward the horizon, with a sun 30 degrees up (for the material preview).
+- sun_horizon.exr: the same sky with the sun on the horizon, half of it below (a hard case).
+- bumps.png: smooth random bumps, grey, for Mitsuba's ``bumpmap``.
 
 Run it again after changing it: `python scripts/make_textures.py`.
 """
@@ -11,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from whitted.images import write_png
+from whitted.images import encode_exr, write_png
 
 TEXTURES = Path(__file__).resolve().parent.parent / "scenes" / "textures"
 
@@ -41,11 +45,44 @@ def globe(size: int = 256) -> np.ndarray:
     return rgb
 
 
+def sky(sun_elevation_deg: float, width: int = 256, height: int = 128) -> np.ndarray:
+    """Linear radiance of a latitude-longitude map (Mitsuba's envmap layout: +y up, the image's
+    top row the zenith), with a small sun of radiance 2000 at ``sun_elevation_deg``."""
+    rows, columns = np.mgrid[0:height, 0:width] + 0.5
+    v, u = rows / height, columns / width
+    elevation = (0.5 - v) * np.pi  # +pi/2 at the top row
+    azimuth = u * 2 * np.pi
+    up = np.clip(np.sin(elevation), 0, 1)[..., None]
+    horizon_glow = np.exp(-np.abs(elevation) * 6)[..., None]
+    rgb = np.where(elevation[..., None] > 0,
+                   (1 - up) * np.array([0.9, 0.95, 1.0]) + up * np.array([0.25, 0.45, 0.9]),
+                   np.array([0.25, 0.2, 0.15]))
+    rgb = rgb + 0.6 * horizon_glow
+    sun = np.radians(sun_elevation_deg), np.pi * 0.75  # elevation, azimuth
+    direction = np.stack([np.cos(elevation) * np.cos(azimuth), np.sin(elevation),
+                          np.cos(elevation) * np.sin(azimuth)], axis=-1)
+    towards_sun = np.array([np.cos(sun[0]) * np.cos(sun[1]), np.sin(sun[0]), np.cos(sun[0]) * np.sin(sun[1])])
+    rgb[direction @ towards_sun > np.cos(np.radians(3.0))] = [2000.0, 1900.0, 1700.0]
+    return rgb.astype(np.float32)
+
+
+def bumps(size: int = 128) -> np.ndarray:
+    y, x = (np.mgrid[0:size, 0:size] + 0.5) / size * 2 * np.pi
+    height = 0.5 + 0.25 * (np.sin(3 * x) * np.sin(2 * y) + 0.5 * np.sin(7 * x + 5 * y))
+    return np.clip(height, 0, 1)
+
+
 def main() -> None:
     TEXTURES.mkdir(parents=True, exist_ok=True)
     for name, rgb in (("floor.png", floor()), ("globe.png", globe())):
         # The colours above are sRGB-encoded values: write them as 8-bit as they are.
         write_png(TEXTURES / name, np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8))
+        print(f"wrote {TEXTURES / name}")
+    grey = np.round(bumps() * 255).astype(np.uint8)
+    write_png(TEXTURES / "bumps.png", np.repeat(grey[..., None], 3, axis=-1))
+    print(f"wrote {TEXTURES / 'bumps.png'}")
+    for name, elevation in (("sky.exr", 30.0), ("sun_horizon.exr", 0.0)):
+        encode_exr(TEXTURES / name, sky(elevation))
         print(f"wrote {TEXTURES / name}")
 
 

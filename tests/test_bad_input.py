@@ -118,16 +118,10 @@ SCENE_CASES = [
     ("texture_zero_size", textured("empty.png"), [], {"empty.png": zero_size_png()}, ["empty.png"]),
     ("no_sensor", STAGE[: STAGE.index("<sensor")] + STAGE[STAGE.index("</sensor>") + len("</sensor>"):], [], {},
      ["no <sensor>"]),
-    ("unsupported_bsdf", with_material('<bsdf type="roughconductor"/>'), [], {},
-     ['<bsdf type="roughconductor" id="red">', "not supported", "phong", "--integrator path"]),
-    ("unsupported_emitter", STAGE[:STAGE.index("<emitter")] + '<emitter type="constant"/>'
-     + STAGE[STAGE.index("</emitter>") + len("</emitter>"):], [], {},
-     ['<emitter type="constant">', "point lights only", "background", "--integrator path"]),
-    ("area_light", mutate(STAGE, "<ref id=\"red\"/>", '<ref id="red"/><emitter type="area"/>'), [], {},
-     ['<emitter type="area">', "point lights only", "--integrator path"]),
-    ("envmap", STAGE[:STAGE.index("<emitter")] + '<emitter type="envmap"><string name="filename" '
-     f'value="{SCENES}/textures/globe.png"/></emitter>' + STAGE[STAGE.index("</emitter>") + len("</emitter>"):],
-     [], {}, ['<emitter type="envmap">', "point lights only"]),
+    ("participating_medium", mutate(STAGE, '<ref id="red"/>', '<ref id="red"/><medium type="homogeneous" name="interior"/>'),
+     [], {}, ["interior <medium>", "participating media", "--integrator volpath"]),
+    ("light_no_ray_meets", mutate(STAGE, '<ref id="red"/>', '<ref id="red"/><emitter type="directionalarea"/>'),
+     [], {}, ['<emitter type="directionalarea">', "no ray", "--integrator ptracer"]),
     ("unknown_parameter_passthrough", with_material(
         '<bsdf type="passthrough"><rgb name="transmitance" value="0.5"/></bsdf>'), [], {},
      ["passthrough", "transmitance", "not a parameter"]),

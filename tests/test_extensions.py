@@ -25,7 +25,8 @@ def _glass_response(angle_deg: float, inside: bool, ior: float = 1.5, kind: str 
     a = math.radians(angle_deg)
     si.wi = mi.Vector3f(math.sin(a), 0, -math.cos(a) if inside else math.cos(a))
     response = stock_response(bsdf, si)
-    return float(response.reflect_weight.x[0]), float(response.transmit_weight.x[0])
+    transmitted = response.refract_weight + response.pass_weight  # thindielectric: straight on
+    return float(response.reflect_weight.x[0]), float(transmitted.x[0])
 
 
 def test_fresnel_split_at_normal_incidence_is_4_and_96_percent(llvm):

@@ -305,28 +305,26 @@ def test_import_whitted_loads_neither_mitsuba_nor_drjit():
 # ---- The integrator's loop, part by part ---------------------------------------------------------
 
 def test_a_resumed_branch_is_the_ray_that_was_kept_time_included(llvm):
-    """keep_pending stores a child whole; resume_deepest brings back its origin, direction,
-    time and throughput, in the deepest slot first (it was rebuilt from origin and direction,
-    time 0)."""
+    """keep pushes a child whole; resume brings back its origin, direction, time, throughput and
+    depth, the last one kept first (it was rebuilt from origin and direction, time 0)."""
     import drjit as dr
     import mitsuba as mi
 
-    from whitted.integrators.whitted import Branch, TreeWalk, keep_pending, resume_deepest
+    from whitted.integrators.whitted import Branch, TreeWalk, keep, resume
 
     def ray(z, time):
         return mi.Ray3f(mi.Point3f(0, 0, z), mi.Vector3f(0, 1, 0), time, mi.Color0f())
 
     walk = TreeWalk(ray=ray(0.0, 0.0), throughput=mi.Color3f(1.0), depth=mi.UInt32(1, 2),
                     radiance=mi.Color3f(0.0), active=mi.Bool(True, True),
-                    pending=[Branch(dr.zeros(mi.Ray3f, 2), mi.Color3f(0.0)) for _ in range(3)],
-                    pending_mask=mi.UInt32(0, 0), rays=[])
-    keep_pending(walk, Branch(ray(1.0, 0.25), mi.Color3f(0.5)), mi.Bool(True, True))  # depth 1 and 2
-    walk.depth = mi.UInt32(2, 3)
-    keep_pending(walk, Branch(ray(2.0, 0.75), mi.Color3f(0.1)), mi.Bool(False, True))  # lane 1, depth 3
-    assert list(walk.pending_mask) == [0b1, 0b110]
-    resume_deepest(walk, mi.Bool(True, True))
+                    pending=[Branch(dr.zeros(mi.Ray3f, 2), mi.Color3f(0.0), mi.UInt32(0, 0)) for _ in range(3)],
+                    kept=mi.UInt32(0, 0), rays=[])
+    keep(walk, Branch(ray(1.0, 0.25), mi.Color3f(0.5), mi.UInt32(2, 3)), mi.Bool(True, True))
+    keep(walk, Branch(ray(2.0, 0.75), mi.Color3f(0.1), mi.UInt32(4, 4)), mi.Bool(False, True))  # lane 1 only
+    assert list(walk.kept) == [1, 2]
+    resume(walk, mi.Bool(True, True))
     assert list(walk.ray.o.z) == [1.0, 2.0] and list(walk.ray.time) == [0.25, 0.75]
     assert np.allclose(np.array(walk.throughput)[0], [0.5, 0.1]) and list(walk.depth) == [2, 4]
-    assert list(walk.pending_mask) == [0, 0b010]
-    resume_deepest(walk, mi.Bool(False, True))
-    assert list(walk.ray.time) == [0.25, 0.25] and list(walk.depth) == [2, 3]
+    assert list(walk.kept) == [0, 1]
+    resume(walk, mi.Bool(False, True))
+    assert list(walk.ray.time) == [0.25, 0.25] and list(walk.depth) == [2, 3] and list(walk.kept) == [0, 0]

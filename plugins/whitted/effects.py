@@ -2,12 +2,15 @@
 
 The ``whitted`` integrator reads the scene into an `Effects` record once per render and traces
 only the sections of its kernel whose effect is present (a scene without mirrors compiles no
-reflection code). ``whitted effects SCENE`` prints the same record.
+reflection code, one without area lights no light sampling). ``whitted effects SCENE`` prints the
+same record.
 
-It is also where a scene the integrator cannot render is refused, in one line that names the XML
-element as the user wrote it (``<bsdf type="roughconductor" id="gold">``), says what the whitted
-integrator renders, and points to the way out: only point lights, and only the BSDFs listed in
-`whitted.bsdfs.response.STOCK_BSDFS` plus ours.
+The record is read from the scene's emitters (by their flags: delta lights, lights that are
+sampled, emitting shapes, an environment), its BSDFs (by their lobes, or, for ours in the brief's
+units, by what they say of themselves) and its sampler. Any emitter and any BSDF has a meaning in
+Whitted's model; what has none is refused here, in one line that names the element as the user
+wrote it and the way out: participating media (render with ``volpath``), emitters that no
+Whitted path can reach (``directionalarea``: ``ptracer``), polarised variants.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from dataclasses import asdict, dataclass
 
 import mitsuba as mi
 
-from .bsdfs.response import STOCK_BSDFS, is_ours, transmission_lobe
+from .bsdfs.response import BRIEF, SMOOTH, is_ours, nested_bsdfs
 from .errors import WhittedError
 
 # Mitsuba's class names -> the XML plugin names a user writes (for the messages).
@@ -32,20 +35,28 @@ XML_NAMES = {
     "EnvironmentMapEmitter": "envmap", "SpotLight": "spot", "DirectionalEmitter": "directional",
     "DirectionalArea": "directionalarea", "Projector": "projector",
 }
-SUPPORTED_BSDFS = "phong, passthrough, diffuse, conductor, dielectric, thindielectric and twosided"
+DELTA_LIGHT = mi.EmitterFlags.DeltaPosition | mi.EmitterFlags.DeltaDirection
 
 
 @dataclass(frozen=True)
 class Effects:
-    lights: int            # point lights in the scene
-    local: bool            # some surface has a local (ambient / Lambert / Phong) term
-    specular: bool         # some surface has a Phong highlight (ks > 0)
+    lights: int            # emitters in the scene, of every kind
+    delta_lights: int      # point, spot, directional, projector: one shadow ray each, no sampling
+    sampled_lights: int    # area, constant, envmap: sampled, emitter_samples times a hit
+    emitters_hit: bool     # some shape emits: a ray that hits it sees its radiance
+    environment: bool      # an environment emitter: a ray that leaves the scene sees it
+    local: bool            # some surface has a local term (ambient, and light from the emitters)
+    phong: bool            # ... in the brief's Phong form (our BSDFs, in the brief's units)
+    evaluated: bool        # ... through its BSDF's eval() (Mitsuba's; every BSDF in Mitsuba's units)
+    specular: bool         # some surface has a Phong highlight (ks > 0), in the brief's form
     shadows: bool          # shadow rays are traced (integrator shadows=true, lights, local terms)
-    tinted_shadows: bool   # shadow rays go on through pass-through surfaces and glass
+    tinted_shadows: bool   # shadow rays go on through see-through surfaces
     reflection: bool       # some surface spawns a mirror branch
-    refraction: bool       # some surface refracts (dielectric, thindielectric)
-    passthrough: bool      # some surface lets rays pass straight through (passthrough)
+    refraction: bool       # some surface refracts (dielectric and what nests one)
+    passthrough: bool      # some surface lets rays pass straight through (passthrough, mask, ...)
+    branches: int          # the most branches one surface spawns (0 to 3)
     textures: bool         # some parameter varies over the surface (a texture)
+    supersampling: bool    # the sampler takes more than one sample per pixel
 
     def present(self) -> list[str]:
         """Names of the effects that are on, in a fixed order (for printing)."""
@@ -60,16 +71,11 @@ def element(kind: str, obj) -> str:
     return f'<{kind} type="{name}"{named}>'
 
 
-def _shape_name(shape) -> str:
+def shape_name(shape) -> str:
     ident = shape.id()
     if ident and not ident.startswith("_unnamed"):
         return f"shape '{ident}'"
     return f'a <shape type="{str(shape).split("[", 1)[0].lower()}">'
-
-
-def _twosided_nested_is_ours(bsdf) -> bool:
-    """A `twosided` around one of our Python BSDFs hides it from the Whitted response."""
-    return any(is_ours(node) for node in mi.traverse(bsdf).hierarchy if node is not bsdf)
 
 
 def _textured(bsdf) -> bool:
@@ -78,78 +84,116 @@ def _textured(bsdf) -> bool:
                for node in mi.traverse(bsdf).hierarchy)
 
 
-def bsdf_effects(bsdf, shape) -> set[str]:
-    """The effects one BSDF calls for (names of Effects fields, plus 'shadow_filter')."""
-    effects = {"textures"} if _textured(bsdf) else set()
-    if is_ours(bsdf):
-        return effects | bsdf.whitted_effects()
-    kind = STOCK_BSDFS.get(bsdf.class_name())
-    if kind is None:
-        raise WhittedError(
-            f"{element('bsdf', bsdf)} (on {_shape_name(shape)}) is not supported by the whitted "
-            f"integrator, which renders {SUPPORTED_BSDFS}: render this scene with "
-            f"--integrator path (or volpath)")
-    flags = bsdf.flags()
-    if kind == "twosided":
-        supported = (mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.DeltaReflection
-                     | mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide)
-        if int(flags) & ~int(supported) or _twosided_nested_is_ours(bsdf):
-            raise WhittedError(
-                f"{element('bsdf', bsdf)} (on {_shape_name(shape)}): twosided may wrap only diffuse or "
-                f"conductor under the whitted integrator (phong and passthrough already shade both "
-                f"sides: drop the wrapper)")
-    if mi.has_flag(flags, mi.BSDFFlags.DiffuseReflection):
-        effects.add("local")
+def lobe_effects(bsdf) -> set[str]:
+    """The effects of a BSDF that answers through Mitsuba's interface, read from its lobes."""
+    flags, effects = bsdf.flags(), set()
+    if mi.has_flag(flags, SMOOTH):
+        effects |= {"local", "evaluated"}
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
         effects.add("reflection")
-    if transmission_lobe(flags) is not None:
-        effects |= {"refraction", "shadow_filter"}
+    if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
+        effects |= {"refraction", "glass_filter"}
+    if mi.has_flag(flags, mi.BSDFFlags.Null):
+        effects |= {"passthrough", "shadow_filter"}
     return effects
 
 
-def emitter_problem(emitter) -> str:
-    """Why the whitted integrator cannot render ``emitter``, and the way out."""
-    name = XML_NAMES.get(emitter.class_name(), emitter.class_name())
-    way_out = ("for a constant background give the integrator <rgb name=\"background\" value=\"...\"/>, "
-               "or render this scene with --integrator path" if name == "constant" else
-               "render this scene with --integrator path (or volpath)")
-    return (f"{element('emitter', emitter)} is not supported by the whitted integrator, which "
-            f"renders point lights only: {way_out}")
+def bsdf_effects(bsdf, units: str = BRIEF) -> set[str]:
+    """The effects one BSDF calls for: names of Effects fields, plus 'shadow_filter' (a shadow ray
+    sees through it) and 'glass_filter' (it does in the brief's units only)."""
+    effects = {"textures"} if _textured(bsdf) else set()
+    if units == BRIEF:
+        ours = [bsdf] if is_ours(bsdf) else []
+        if bsdf.class_name() == "TwoSidedBRDF" and all(is_ours(side) for side in nested_bsdfs(bsdf)):
+            ours = nested_bsdfs(bsdf)  # a twosided around ours answers as the ones inside
+        if ours:
+            for inner in ours:
+                effects |= inner.whitted_effects(lambda nested: bsdf_effects(nested, units))
+            return effects
+    return effects | lobe_effects(bsdf)
 
 
-def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted") -> Effects:
+def check_media(scene) -> None:
+    """Refuse participating media: Whitted's rays cross empty space."""
+    for sensor in scene.sensors():
+        if sensor.get_medium() is not None:
+            raise WhittedError("the sensor sits in a <medium>: the whitted integrator renders no "
+                               "participating media; render this scene with --integrator volpath")
+    for shape in scene.shapes():
+        for side, medium in (("interior", shape.interior_medium()), ("exterior", shape.exterior_medium())):
+            if medium is not None:
+                raise WhittedError(
+                    f"{shape_name(shape)} has an {side} <medium>: the whitted integrator renders no "
+                    f"participating media; render this scene with --integrator volpath")
+
+
+def check_variant() -> None:
+    if mi.is_polarized:
+        raise WhittedError(f"variant '{mi.variant()}' is polarised: the whitted integrator renders "
+                           f"unpolarised light (use an _rgb, _spectral or _mono variant)")
+
+
+def emitter_kind(emitter) -> str:
+    """'delta' (point, spot, directional, projector), 'sampled' (area, constant, envmap), or a
+    refusal for an emitter no Whitted path can reach."""
+    flags = emitter.flags()
+    if mi.has_flag(flags, DELTA_LIGHT) and mi.has_flag(flags, mi.EmitterFlags.Surface):
+        raise WhittedError(f"{element('emitter', emitter)} emits in one direction from a surface, "
+                           f"which no ray of the whitted integrator can meet: render this scene "
+                           f"with --integrator ptracer")
+    return "delta" if mi.has_flag(flags, DELTA_LIGHT) else "sampled"
+
+
+def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted",
+               units: str = BRIEF) -> Effects:
     """Inspect ``scene`` (a loaded mi.Scene) and return what the whitted integrator must simulate.
 
-    ``shadows`` / ``shadow_mode``: the integrator's settings. Raises WhittedError for emitters or
-    BSDFs the integrator does not support.
+    ``shadows`` / ``shadow_mode`` / ``units``: the integrator's settings. Raises WhittedError for
+    what has no meaning in Whitted's model (see the module's manual).
     """
-    lights = 0
-    for emitter in scene.emitters():
-        if emitter.class_name() != "PointLight":
-            raise WhittedError(emitter_problem(emitter))
-        lights += 1
+    check_variant()
+    check_media(scene)
+    kinds = [emitter_kind(emitter) for emitter in scene.emitters()]
     found: set[str] = set()
+    branches = 0
     for shape in scene.shapes():
-        found |= bsdf_effects(shape.bsdf(), shape)
+        effects = bsdf_effects(shape.bsdf(), units)
+        branches = max(branches, len(effects & {"reflection", "refraction", "passthrough"}))
+        found |= effects
+    lights = len(kinds)
     local = "local" in found
     has_shadows = bool(shadows) and lights > 0 and local
+    see_through = "shadow_filter" in found or (units == BRIEF and "glass_filter" in found)
+    sampler = scene.sensors()[0].sampler() if scene.sensors() else None
     return Effects(
         lights=lights,
+        delta_lights=kinds.count("delta"),
+        sampled_lights=kinds.count("sampled"),
+        emitters_hit=any(shape.is_emitter() for shape in scene.shapes()),
+        environment=scene.environment() is not None,
         local=local,
+        phong="phong" in found,
+        evaluated="evaluated" in found,
         specular="specular" in found and lights > 0,
         shadows=has_shadows,
-        tinted_shadows=has_shadows and shadow_mode == "tinted" and "shadow_filter" in found,
+        tinted_shadows=has_shadows and shadow_mode == "tinted" and see_through,
         reflection="reflection" in found,
         refraction="refraction" in found,
         passthrough="passthrough" in found,
+        branches=branches,
         textures="textures" in found,
+        supersampling=sampler is not None and sampler.sample_count() > 1,
     )
 
 
 def everything(found: Effects, *, shadows: bool = True, shadow_mode: str = "tinted") -> Effects:
     """An Effects record with every section on (the integrator's ``specialize`` false): what the
     kernel would be if it were not specialised to the scene. Only the integrator's own settings
-    (shadows off, opaque shadows) still switch sections off, as they change the image."""
-    return Effects(lights=found.lights, local=True, specular=True, shadows=shadows,
+    (shadows off, opaque shadows) still switch sections off, as they change the image; the
+    lights are the scene's (a section for a kind of light the scene lacks would loop over none)."""
+    return Effects(lights=found.lights, delta_lights=found.delta_lights,
+                   sampled_lights=found.sampled_lights, emitters_hit=True, environment=True,
+                   local=True, phong=True, evaluated=True, specular=True, shadows=shadows,
                    tinted_shadows=shadows and shadow_mode == "tinted", reflection=True,
-                   refraction=True, passthrough=True, textures=True)
+                   refraction=True, passthrough=True, branches=3, textures=True,
+                   supersampling=found.supersampling)

@@ -13,15 +13,18 @@ Pass-through transparency (:monosp:`passthrough`)
    - 0.5
  * - (nested bsdf)
    - bsdf
-   - The surface's own look, a ``phong`` or ``diffuse``, weighted by 1 - T.
+   - The surface's own look, any BSDF (``phong``, ``diffuse``, ``dielectric``, ...), weighted by
+     1 - T.
    - a ``phong`` with diffuse_reflectance 1.0
 
 The brief's transparent object: not refraction -- a ray that hits the surface goes on with its
 direction unchanged, picking up whatever lies behind. Under the ``whitted`` integrator::
 
-    radiance = (1 - T) * (the nested material's own response: ambient, diffuse, highlight and its
-                          mirror branch)
+    radiance = (1 - T) * (the nested material's own response: its local term and its branches,
+                          the mirror of a phong, the refraction of a dielectric, ...)
              + T * (radiance traced straight on, same direction)
+
+(a nested material that is itself see-through adds its own straight-on share, times 1 - T).
 
 A sphere has two surfaces, so a camera ray through it is weighted T twice (and each side shows
 the nested material's (1 - T) share). With the integrator's ``shadow_mode`` "tinted", a shadow ray
@@ -51,8 +54,8 @@ and so is the nested BSDF's every parameter (``nested.*``).
 import drjit as dr
 import mitsuba as mi
 
-from .. import params, registry
-from .response import response_of
+from .. import params
+from .response import BRIEF, response_of, shadow_filter_of
 
 
 def define():
@@ -69,8 +72,6 @@ def define():
                 props.mark_queried(name)
             self.nested = nested[0][1] if nested else mi.load_dict(
                 {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
-            if not (registry.is_plugin(self.nested, "phong") or self.nested.class_name() == "SmoothDiffuse"):
-                params.fail("passthrough", "bsdf", "must be a phong or a diffuse (the surface's own look)")
             params.reject_unknown(props, "passthrough")
             self._read_lobes()
 
@@ -86,26 +87,20 @@ def define():
             self._read_lobes()  # the nested BSDF's lobes may have changed
 
         # ---- What the scene inspection asks ----
-        def whitted_effects(self):
-            nested = self.nested.whitted_effects() if registry.is_plugin(self.nested, "phong") \
-                else {"local"}
-            return {"passthrough", "shadow_filter"} | nested
+        def whitted_effects(self, effects_of):
+            """The effects of the surface: its nested BSDF's (``effects_of(nested)``), seen through."""
+            return {"passthrough", "shadow_filter"} | effects_of(self.nested)
 
-        # ---- The Whitted integrator's view ----
+        # ---- The Whitted integrator's view (the brief's units) ----
         def whitted_response(self, si, active=True):
             transmittance = self.transmittance.eval(si, active)
-            surface = 1.0 - transmittance
-            response = response_of(self.nested, si, active)
-            response.kd = response.kd * surface
-            response.ks = response.ks * surface
-            response.reflect_weight = response.reflect_weight * surface
-            response.transmit_weight = transmittance
-            response.transmit_dir = -si.to_world(si.wi)  # straight on: the ray's own direction
-            response.refracts = mi.Bool(False)
+            response = response_of(self.nested, si, active, BRIEF).scaled(1.0 - transmittance)
+            response.pass_weight = transmittance + response.pass_weight
             return response
 
         def shadow_filter(self, si, active=True):
-            return self.transmittance.eval(si, active)
+            transmittance = self.transmittance.eval(si, active)
+            return transmittance + (1.0 - transmittance) * shadow_filter_of(self.nested, si, active, BRIEF)
 
         # ---- Stock integrators: a coloured mask over the nested BSDF ----
         def _choices(self, ctx, si, active):
@@ -123,7 +118,7 @@ def define():
             transmittance, p_null, nested_enabled = self._choices(ctx, si, active)
             choose_null = sample1 < p_null
             p_nested = 1.0 - p_null
-            bs, weight = dr.zeros(mi.BSDFSample3f), mi.Color3f(0.0)
+            bs, weight = dr.zeros(mi.BSDFSample3f), mi.Spectrum(0.0)
             if nested_enabled:
                 rescaled = dr.clip((sample1 - p_null) / dr.maximum(p_nested, 1e-30), 0.0,
                                    dr.one_minus_epsilon(mi.Float))
@@ -156,7 +151,7 @@ def define():
             return transmittance + (1.0 - transmittance) * self.nested.eval_null_transmission(si, active)
 
         def eval_diffuse_reflectance(self, si, active=True):
-            return self.nested.eval_diffuse_reflectance(si, active)
+            return (1.0 - self.transmittance.eval(si, active)) * self.nested.eval_diffuse_reflectance(si, active)
 
         def traverse(self, callback):
             callback.put("transmittance", self.transmittance, mi.ParamFlags.Differentiable)

@@ -123,28 +123,29 @@ def define():
             self._read_lobes()
 
         # ---- What the scene inspection asks (plain Python, decided once per render) ----
-        def whitted_effects(self):
-            effects = {"local"}
+        def whitted_effects(self, effects_of=None):
+            effects = {"local", "phong"}
             if self.has_glossy:
                 effects.add("specular")
             if self.has_mirror:
                 effects.add("reflection")
             return effects
 
-        # ---- The Whitted integrator's view ----
+        # ---- The Whitted integrator's view (the brief's units) ----
         def whitted_response(self, si, active=True):
             response = WhittedResponse.none(si)
             response.shaded = mi.Bool(True)
-            response.kd = self.diffuse.eval(si, active)
-            response.ks = mi.Color3f(self.specular)
+            response.phong = mi.Bool(True)
+            response.albedo = self.diffuse.eval(si, active)
+            response.ks = mi.Spectrum(self.specular)
             response.exponent = mi.Float(self.exponent)
             if self.has_mirror:
-                response.reflect_weight = mi.Color3f(self.reflectivity)
+                response.reflect_weight = mi.Spectrum(self.reflectivity)
                 response.reflect_dir = si.to_world(mi.reflect(si.wi))  # mirror about the normal
             return response
 
         def shadow_filter(self, si, active=True):
-            return mi.Color3f(0.0)  # opaque
+            return mi.Spectrum(0.0)  # opaque
 
         # ---- Stock integrators: the physically based three-lobe model ----
         def lobe_probabilities(self, ctx, si, active):

@@ -12,14 +12,25 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - Surface interactions along any branch, the camera ray's first hit counting 1 (1 to 32):
      1 shades the first hit only, 2 adds one bounce of mirror / refraction / pass-through, ...
    - 6
+ * - units
+   - string
+   - "brief": the brief's model of light (see below). "mitsuba": Mitsuba's radiometry, every
+     emitter and every BSDF as Mitsuba defines them.
+   - "brief"
+ * - emitter_samples
+   - integer
+   - Samples of the lights that are sampled (area, constant, envmap) at every hit, as in
+     Mitsuba's ``direct``: their soft shadows converge with spp x emitter_samples. Delta lights
+     (point, spot, directional) take one shadow ray each, always.
+   - 1
  * - ambient
    - rgb
-   - Ambient light; a hit adds ambient * kd, never shadowed.
-   - 0.2
+   - Ambient light; a hit adds ambient * its albedo, never shadowed.
+   - 0.2 ("brief"), 0 ("mitsuba")
  * - falloff
    - string
-   - "none": a point light gives its intensity I at any distance (the brief); "inverse_square":
-     I / d^2 (physically based).
+   - "brief" units only. "none": a point or spot light gives its intensity I at any distance
+     (the brief); "inverse_square": I / d^2.
    - "none"
  * - shadows
    - boolean
@@ -27,15 +38,20 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - true
  * - shadow_mode
    - string
-   - "tinted": a shadow ray goes on through pass-through surfaces (keeping their transmittance)
-     and glass (keeping its transmission at normal incidence, unbent: specular_transmittance *
-     (1 - F0), or (1 - 2 F0 / (1 + F0)) for thindielectric), up to 16 surfaces (a 17th blocks
-     the light), so such objects cast dimmer, coloured shadows. "opaque": any surface blocks the
-     light (the brief).
+   - "tinted": a shadow ray goes on through what a light passes through, up to 16 surfaces (a
+     17th blocks the light), so such objects cast dimmer, coloured shadows: in "brief" units
+     pass-through surfaces (their transmittance) and glass (its transmission at normal
+     incidence, unbent); in "mitsuba" units only null lobes (``eval_null_transmission``: mask,
+     passthrough, thindielectric, as ``volpath`` sees them; glass blocks, as no shadow ray of a
+     Mitsuba integrator bends). "opaque": any surface blocks the light (the brief).
    - "tinted"
+ * - hide_emitters
+   - boolean
+   - Camera rays do not see emitters directly (as in ``path`` and ``direct``).
+   - false
  * - background
    - rgb
-   - Radiance of rays that leave the scene.
+   - Radiance of rays that leave the scene, added to the environment emitter's if there is one.
    - 0
  * - min_weight
    - float
@@ -46,45 +62,68 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - boolean
    - Compile only the kernel sections the scene calls for (its `Effects`). false compiles every
      section whatever the scene (the same image, a larger kernel): for measuring what
-     specialising saves. Dr.Jit itself folds away a section whose switch is a literal the
-     materials all answer (a mirror branch where every reflectivity is 0), so what false adds
-     is the rest.
+     specialising saves.
    - true
 
-Whitted's recursive ray tracer (1980), as in a graphics course: at every hit, the local Phong
-response to each point light (with a hard shadow ray), plus perfect-mirror, refracted and
-pass-through branches, each traced on recursively up to ``max_depth``. There is no indirect
-diffuse light, no area light, no glossy lobe: only these deterministic branches. Materials are
-asked, not read: one virtual call per hit returns their Whitted response
-(`whitted.bsdfs.response`): ``phong`` and ``passthrough``, and Mitsuba's ``diffuse``,
-``conductor``, ``dielectric``, ``thindielectric`` and ``twosided``. Anything else, or a light
-other than ``point``, is refused when the scene is loaded through `whitted.loading`.
+Whitted's recursive ray tracer (1980), for any Mitsuba scene: at every hit, the local term of
+its BSDF toward every light, each behind a shadow ray, plus the branches of its delta lobes --
+perfect mirror, refraction, straight on -- each traced on recursively up to ``max_depth``. Only
+those paths: there is no indirect diffuse or glossy light (a rough dielectric, for one, has a
+local term and no branch: Whitted follows no glossy direction), which is what ``path`` adds.
+
+- Lights, through Mitsuba's emitter interface: a delta light (``point``, ``spot``,
+  ``directional``, ``projector``) gives one deterministic shadow ray a hit; the others
+  (``area`` on any shape, ``constant``, ``envmap``) are sampled, ``emitter_samples`` times a
+  hit, one of them chosen by its sampling weight (Cook's distributed ray tracing, 1984: soft
+  shadows that converge with spp). A ray that hits an emitting shape sees its radiance; a ray
+  that leaves the scene sees the environment's (the lamp in the mirror, the sky through glass).
+- Materials are asked, not read: one virtual call per hit returns their Whitted response
+  (`whitted.bsdfs.response`), and the local term toward a light is the BSDF's own ``eval()``
+  (or, for ours in the brief's units, the brief's Phong formula).
 
 Per hit (n: the normal turned toward the viewer, l: toward the light, v: toward the viewer,
-r = 2 (n.l) n - l, E: the light's intensity after ``falloff``, S: shadow transmittance)::
+r = 2 (n.l) n - l, S: shadow transmittance, L_e: radiance of an emitter seen)::
 
-    L = ambient * kd + sum_lights S * E * (kd max(0, n.l) + ks max(0, r.v)^exponent)
-        + reflect_weight * L(mirror ray) + transmit_weight * L(transmitted ray)
+    L = L_e + ambient * albedo + sum_lights S * E * f(l)
+        + reflect_weight * L(mirror ray) + refract_weight * L(refracted ray)
+        + pass_weight * L(the ray straight on)
 
-Glass (dielectric) has no local term; its weights are the Fresnel split F / (1 - F) (F = 1 at
-total internal reflection), with no eta^2 radiance factor. Before rendering, the integrator reads
-the scene into an `Effects` record and traces only the kernel sections that record names.
+**The brief's units** (``units`` "brief"): for our ``phong``, f(l) = kd max(0, n.l) +
+ks max(0, r.v)^exponent; for any other BSDF f(l) = pi * eval(l) (so a ``diffuse`` gives
+kd n.l). A delta light gives E = its intensity at any distance (``falloff`` "none"; its
+``intensity`` over d^2 with "inverse_square"; a ``directional`` its ``irradiance``): the
+brief's and OpenGL's lights. The lights a 1980 tracer did not have (area, constant, envmap) and
+every emitter seen are Mitsuba's: E = radiance / (pi pdf), so a Mitsuba BSDF under them gives
+exactly what Mitsuba's ``direct`` does. Glass has no local term; its branches are the Fresnel
+split F / (1 - F) (F = 1 at total internal reflection), with no eta^2 radiance factor.
+
+**Mitsuba's units** (``units`` "mitsuba"): f(l) E is Mitsuba's BSDF eval() times the emitter's
+sampled radiance for every BSDF, ours included, and every branch weight is its BSDF's in
+Radiance mode. Then, with ambient 0 (its default there), this integrator is exactly the part of
+the path space that ``path`` samples which Whitted's paths span: ``path - whitted`` is the light
+Whitted leaves out (indirect light, caustics), and at max_depth 1 it equals ``direct`` with
+emitter sampling only.
+
+Before rendering, the integrator reads the scene into an `Effects` record and traces only the
+kernel sections that record names (delta lights, sampled lights, emitters hit, the environment,
+the Phong and the eval() local term, each kind of branch, tinted shadows). Participating media,
+polarised variants and emitters no ray can meet (``directionalarea``) are refused in one line.
 Rays are counted by kind (camera, shadow, reflected, refracted, pass-through): `ray_counts`.
 Secondary rays start off the surface by 8.9e-5 * (max|p| + 1e-3 * the scene's extent) along the
 normal: in proportion to the scene, so that its size does not change the image.
 
 The tree of branches is traced depth first inside one loop: a lane follows one child and keeps
-its other child (a hit has at most two: mirror and transmitted) in a pending slot for that depth;
-when a branch ends, the deepest pending child is resumed. The slots are fixed loop variables, one
-per depth, plus a bitmask of those in use.
+the others (a hit has at most three) on a stack of pending branches; when a branch ends, the
+last child kept is resumed. The stack holds what the deepest walk can keep: (branches one
+surface spawns - 1) x (max_depth - 1) entries, fixed loop variables.
 
 It is differentiable in forward mode, as Mitsuba's integrators are used: enable the gradient of
 a scene parameter (``mi.traverse``), render with ``mi.render(scene, params)``, then
-``dr.forward(params[key])`` and ``dr.grad(image)`` is the image's derivative (its render is
-deterministic: the derivative is exact, not an estimate). Reverse mode (``dr.backward``) is not:
-Dr.Jit 1.5 differentiates a symbolic loop in reverse only when given a bound on its iterations,
-and with one (2^max_depth here) it generates invalid LLVM code for this loop; use ``prb`` for
-reverse-mode gradients (our BSDFs and textures are differentiable there).
+``dr.forward(params[key])`` and ``dr.grad(image)`` is the image's derivative (with delta lights
+only its render is deterministic: the derivative is exact, not an estimate). Reverse mode
+(``dr.backward``) is not: Dr.Jit 1.5 differentiates a symbolic loop in reverse only when given
+a bound on its iterations, and with one it generates invalid LLVM code for this loop; use
+``prb`` for reverse-mode gradients (our BSDFs and textures are differentiable there).
 
 .. code-block:: xml
 
@@ -92,6 +131,11 @@ reverse-mode gradients (our BSDFs and textures are differentiable there).
         <integer name="max_depth" value="6"/>
         <rgb name="ambient" value="0.2"/>
         <string name="shadow_mode" value="tinted"/>
+    </integrator>
+
+    <integrator type="whitted">   <!-- any Mitsuba scene, in Mitsuba's radiometry -->
+        <string name="units" value="mitsuba"/>
+        <integer name="emitter_samples" value="4"/>
     </integrator>
 """
 
@@ -102,12 +146,14 @@ import drjit as dr
 import mitsuba as mi
 
 from .. import footprint, params
-from ..bsdfs.response import WhittedResponse, ask, response_of, shadow_filter_of
-from ..effects import effects_of, everything
+from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, ask, local_eval_of, response_of,
+                              shadow_filter_of)
+from ..effects import DELTA_LIGHT, effects_of, everything
 from ..raykinds import RAY_KINDS, RayKind
 
-MAX_DEPTH = 32  # pending branches are bits of one UInt32 mask, one per depth
+MAX_DEPTH = 32  # surface interactions along a branch
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
+MAX_EMITTER_SAMPLES = 1024
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
 SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
 OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
@@ -176,9 +222,10 @@ def spawn_to(si, target, floor: float):
 
 @dataclass
 class Branch:
-    """A child branch waiting in a pending slot."""
+    """A child branch: where it goes and what it carries."""
     ray: mi.Ray3f            # where it goes (origin, direction, time, wavelengths)
-    throughput: mi.Color3f   # beta: the product of the branch weights from the camera
+    throughput: mi.Spectrum  # beta: the product of the branch weights from the camera
+    depth: mi.UInt32         # depth of the hit it will find
     cone: footprint.Cone | None = None  # its footprint (only when footprints are measured)
 
 
@@ -186,52 +233,64 @@ class Branch:
 class TreeWalk:
     """One lane's walk through its tree of branches, depth first (the main loop's state)."""
     ray: mi.Ray3f            # the ray being followed
-    throughput: mi.Color3f   # beta of its branch
+    throughput: mi.Spectrum  # beta of its branch
     depth: mi.UInt32         # depth of the hit it will find (a camera ray's first hit: 1)
-    radiance: mi.Color3f     # L gathered so far
+    radiance: mi.Spectrum    # L gathered so far
     active: mi.Bool          # the lane still has a branch to follow
-    pending: list            # Branch per depth 1 .. max_depth - 1: the child kept for later
-    pending_mask: mi.UInt32  # bit k: pending[k] holds a child
+    pending: list            # Branch per stack entry: the children kept for later
+    kept: mi.UInt32          # entries of ``pending`` in use (the stack's height)
     rays: list               # mi.UInt32 per RayKind: rays cast so far
     cone: footprint.Cone | None = None  # the followed ray's footprint (when measured)
     rate: mi.Float | None = None        # the largest texture rate its visible hits had
 
 
 @dataclass
+class LightSum:
+    """The local term's sum over lights (the state of the loop over them)."""
+    index: mi.UInt32         # the light (or sample) being added
+    radiance: mi.Spectrum    # sum so far
+    cast: mi.UInt32          # shadow rays cast
+
+
+@dataclass
 class ShadowWalk:
     """A tinted shadow ray's walk toward its light through see-through surfaces."""
     segment: mi.Ray3f           # the part of the way still to test
-    transmittance: mi.Color3f   # what the surfaces crossed so far let through
+    transmittance: mi.Spectrum  # what the surfaces crossed so far let through
     active: mi.Bool             # still walking toward the light
     layers: mi.UInt32           # surfaces crossed
     cast: mi.UInt32             # shadow rays cast
     light: mi.Point3f           # where the light is
 
 
-def keep_pending(walk: TreeWalk, branch: Branch, keep) -> None:
-    """Store ``branch`` in the pending slot of the walk's depth, in lanes ``keep``."""
+def keep(walk: TreeWalk, branch: Branch, where) -> None:
+    """Push ``branch`` on the walk's stack of pending children, in lanes ``where``."""
     for k, slot in enumerate(walk.pending):
-        here = keep & (walk.depth == k + 1)
+        here = where & (walk.kept == k)
         slot.ray = dr.select(here, branch.ray, slot.ray)
         slot.throughput = dr.select(here, branch.throughput, slot.throughput)
+        slot.depth = dr.select(here, branch.depth, slot.depth)
         if slot.cone is not None:
             slot.cone = dr.select(here, branch.cone, slot.cone)
-    walk.pending_mask = walk.pending_mask | dr.select(keep, mi.UInt32(1) << (walk.depth - 1), 0)
+    walk.kept += one_if(where)
 
 
-def resume_deepest(walk: TreeWalk, resume) -> None:
-    """In lanes ``resume``, follow the deepest pending child instead, and free its slot."""
-    deepest = mi.UInt32(0)
-    for k, slot in enumerate(walk.pending):  # later (deeper) slots win
-        take = resume & (((walk.pending_mask >> k) & 1) != 0)
+def resume(walk: TreeWalk, where) -> None:
+    """In lanes ``where``, follow the last child kept instead, and pop it from the stack."""
+    for k, slot in enumerate(walk.pending):
+        take = where & (walk.kept == k + 1)
         walk.ray = dr.select(take, slot.ray, walk.ray)
         walk.throughput = dr.select(take, slot.throughput, walk.throughput)
+        walk.depth = dr.select(take, slot.depth, walk.depth)
         if slot.cone is not None:
             walk.cone = dr.select(take, slot.cone, walk.cone)
-        walk.depth = dr.select(take, k + 2, walk.depth)
-        deepest = dr.select(take, k, deepest)
-    walk.pending_mask = dr.select(resume, walk.pending_mask & ~(mi.UInt32(1) << deepest),
-                                  walk.pending_mask)
+    walk.kept -= one_if(where)
+
+
+def lights_of(scene, kind: str) -> list[int]:
+    """Indices into scene.emitters() of the delta lights ("delta") or the sampled ones."""
+    return [index for index, emitter in enumerate(scene.emitters())
+            if mi.has_flag(emitter.flags(), DELTA_LIGHT) == (kind == "delta")]
 
 
 def define():
@@ -244,10 +303,19 @@ def define():
                                                maximum=MAX_DEPTH))
             if "max_depth" in props and props.get("max_depth") != self.max_depth:
                 params.fail("whitted", "max_depth", "must be an integer")
-            self.ambient = params.colour(props, "whitted", "ambient", 0.2)
+            self.units = params.choice(props, "whitted", "units", BRIEF, (BRIEF, MITSUBA))
+            self.emitter_samples = int(params.number(props, "whitted", "emitter_samples", 1,
+                                                     minimum=1, maximum=MAX_EMITTER_SAMPLES))
+            if "emitter_samples" in props and props.get("emitter_samples") != self.emitter_samples:
+                params.fail("whitted", "emitter_samples", "must be an integer")
+            self.ambient = params.colour(props, "whitted", "ambient", 0.2 if self.units == BRIEF else 0.0)
+            if self.units == MITSUBA and "falloff" in props:
+                params.fail("whitted", "falloff", "belongs to the brief's units; in Mitsuba's a "
+                                                  "point light's light falls off as 1/d^2 (drop it)")
             self.falloff = params.choice(props, "whitted", "falloff", "none", ("none", "inverse_square"))
             self.shadows = params.boolean(props, "whitted", "shadows", True)
             self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
+            self.hide_emitters = params.boolean(props, "whitted", "hide_emitters", False)
             self.background = params.colour(props, "whitted", "background", 0.0)
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
             self.specialize = params.boolean(props, "whitted", "specialize", True)
@@ -259,14 +327,19 @@ def define():
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def prepare(self, scene):
-            self.effects = effects_of(scene, shadows=self.shadows, shadow_mode=self.shadow_mode)
+            settings = dict(shadows=self.shadows, shadow_mode=self.shadow_mode)
+            self.effects = effects_of(scene, units=self.units, **settings)
             if not self.specialize:  # every section compiled in, whatever the scene calls for
-                self.effects = everything(self.effects, shadows=self.shadows,
-                                          shadow_mode=self.shadow_mode)
+                self.effects = everything(self.effects, **settings)
             self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
             self.offset_floor = OFFSET_FLOOR * max(0.0, extent)
+            delta, sampled = lights_of(scene, "delta"), lights_of(scene, "sampled")
+            table = mi.UInt32 if is_jit() else list
+            self.delta_lights, self.sampled_lights = table(delta), table(sampled)
+            self.light_choice = mi.DiscreteDistribution(
+                [scene.emitters()[i].sampling_weight() for i in sampled]) if sampled else None
             return self.effects
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
@@ -297,13 +370,13 @@ def define():
             floor = self.offset_floor
             if not self.effects.tinted_shadows:
                 blocked = scene.ray_test(spawn_to(si, light, floor), active)
-                return dr.select(blocked, mi.Color3f(0.0), mi.Color3f(1.0)), one_if(active)
+                return dr.select(blocked, mi.Spectrum(0.0), mi.Spectrum(1.0)), one_if(active)
 
             def cross_one_surface(walk: ShadowWalk):
                 hit = scene.ray_intersect(walk.segment, walk.active)
                 walk.cast += one_if(walk.active)
                 crossing = walk.active & hit.is_valid()
-                through = ask(shadow_filter_of, hit, walk.segment, crossing)
+                through = ask(shadow_filter_of, hit, walk.segment, crossing, self.units)
                 if through is not None:
                     walk.transmittance = dr.select(crossing, walk.transmittance * through,
                                                    walk.transmittance)
@@ -321,7 +394,7 @@ def define():
             blocked = scene.ray_test(segment, active)
             width = dr.width(segment.o)
             start = ShadowWalk(segment=full_width(segment, width),
-                               transmittance=full_width(mi.Color3f(1.0), width),
+                               transmittance=full_width(mi.Spectrum(1.0), width),
                                active=full_width(mi.Bool(active) & blocked, width),
                                layers=full_width(mi.UInt32(0), width),
                                cast=full_width(mi.UInt32(0), width),
@@ -331,42 +404,126 @@ def define():
             # The test was the walk's first segment: each shadow ray is counted once.
             return walk.transmittance, walk.cast + one_if(active & negate(blocked))
 
-        # ---- Direct light: ambient + point lights, each behind its shadow ray ----
-        def direct_light(self, scene, si, response, active):
-            """(radiance of the local Phong term, shadow rays cast)."""
-            fx = self.effects
-            to_viewer = si.to_world(si.wi)
-            normal = si.sh_frame.n * dr.select(mi.Frame3f.cos_theta(si.wi) < 0, -1.0, 1.0)
-            radiance = mi.Color3f(self.ambient) * response.kd
-            cast = mi.UInt32(0)
-            for emitter in scene.emitters():
-                ds, emitted = emitter.sample_direction(si, mi.Point2f(0.5), active)
-                # Point lights give I / d^2; "none" is the brief's light without falloff.
-                intensity = emitted * dr.square(ds.dist) if self.falloff == "none" else emitted
+        # ---- One light's share of the local term ----
+        def toward_light(self, scene, si, ray, response, ds, emitted, sampled, active):
+            """(radiance E S f(l) from the emitter sample ``ds`` / ``emitted``, shadow rays cast).
+
+            f is the material's local response (the brief's Phong formula, or its BSDF's eval();
+            times pi in the brief's units for a delta light, whose E is then the light's
+            intensity), S the shadow transmittance toward ds.p."""
+            fx, brief = self.effects, self.units == BRIEF
+            response_value, lit = mi.Spectrum(0.0), dr.zeros(mi.Bool, dr.width(active)) if is_jit() else False
+            if fx.phong:
+                # The brief's Phong formula: kd max(0, n.l) + ks max(0, r.v)^e
+                to_viewer = si.to_world(si.wi)
+                normal = si.sh_frame.n * dr.select(mi.Frame3f.cos_theta(si.wi) < 0, -1.0, 1.0)
                 n_dot_l = dr.dot(normal, ds.d)
-                lit = active & (n_dot_l > 0)
-                term = response.kd * n_dot_l
+                term = response.albedo * n_dot_l
                 if fx.specular:
                     mirror_l = 2.0 * n_dot_l * normal - ds.d
                     r_dot_v = dr.maximum(dr.dot(mirror_l, to_viewer), 0.0)
                     term += response.ks * dr.power(r_dot_v, response.exponent)
-                if fx.shadows:
-                    visible, shadow_rays = self.shadow_transmittance(scene, si, ds.p, lit)
-                    term *= visible
-                    cast += shadow_rays
-                radiance += dr.select(lit, intensity * term, 0.0)
-            return radiance, cast
+                if sampled:  # E = radiance / (pi pdf): the Lambert term kd/pi, as Mitsuba's
+                    term *= dr.inv_pi
+                response_value, lit = term, response.phong & (n_dot_l > 0)
+            if fx.evaluated:
+                evaluates = active & negate(response.phong) if fx.phong else active
+                value = ask(local_eval_of, si, ray, evaluates, ds.d)
+                if value is not None:
+                    if brief and not sampled:
+                        value = value * dr.pi
+                    response_value = dr.select(evaluates, value, response_value)
+                    lit = dr.select(evaluates, dr.any(value > 0), lit)
+            lit = active & lit
+            cast = mi.UInt32(0)
+            if fx.shadows:
+                visible, cast = self.shadow_transmittance(scene, si, ds.p, lit)
+                response_value = response_value * visible
+            return dr.select(lit, emitted * response_value, 0.0), cast
+
+        # ---- Delta lights: each one, one shadow ray ----
+        def from_delta_lights(self, scene, si, ray, response, active, total: LightSum):
+            positional_brief = self.units == BRIEF and self.falloff == "none"
+
+            def add_one(state: LightSum, response):
+                emitter = self.light_at(scene, self.delta_lights, state.index)
+                ds, emitted = emitter.sample_direction(si, mi.Point2f(0.5), active)
+                if positional_brief:  # the brief's light: its intensity at any distance
+                    positional = mi.has_flag(emitter.flags(), mi.EmitterFlags.DeltaPosition)
+                    emitted = dr.select(positional, emitted * dr.square(ds.dist), emitted)
+                radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted, False,
+                                                   active & (ds.pdf > 0))
+                state.radiance += radiance
+                state.cast += cast
+                state.index += 1
+                return state, response
+
+            return self.over_lights(total, response, self.effects.delta_lights, add_one, (),
+                                    "whitted_delta_lights")
+
+        # ---- Sampled lights (area, environment): emitter_samples samples ----
+        def from_sampled_lights(self, scene, sampler, si, ray, response, active, total: LightSum):
+            share = 1.0 / self.emitter_samples
+
+            def add_one(state: LightSum, response, sampler):
+                index, chosen = self.light_choice.sample_pmf(sampler.next_1d(active), active)
+                emitter = self.light_at(scene, self.sampled_lights, index)
+                ds, emitted = emitter.sample_direction(si, sampler.next_2d(active), active)
+                weight = share / dr.maximum(chosen, 1e-30)
+                radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted * weight,
+                                                   True, active & (ds.pdf > 0) & (chosen > 0))
+                state.radiance += radiance
+                state.cast += cast
+                state.index += 1
+                return state, response, sampler
+
+            total.index = dr.zeros(mi.UInt32, dr.width(active)) if is_jit() else 0
+            return self.over_lights(total, response, self.emitter_samples, add_one, (sampler,),
+                                    "whitted_sampled_lights")
+
+        def light_at(self, scene, table, index):
+            """The emitter whose scene index is ``table[index]`` (an EmitterPtr in the JIT variants)."""
+            if is_jit():
+                return dr.gather(mi.EmitterPtr, scene.emitters_dr(), dr.gather(mi.UInt32, table, index))
+            return scene.emitters()[table[int(index)]]
+
+        def over_lights(self, total: LightSum, response, count: int, add_one, extra: tuple, label: str):
+            """``add_one`` for state.index = 0 .. count - 1: a symbolic loop (one copy of its body,
+            however many lights). The material's response is loop state too, though the loop only
+            reads it: forward-mode derivatives of what the loop reads from outside are lost
+            (Dr.Jit 1.5); ``extra`` (the sampler) is carried as loop state."""
+            state = dr.while_loop((total, response, *extra), lambda state, *rest: state.index < count,
+                                  add_one, labels=("state", "response", *("extra",) * len(extra)),
+                                  label=label)
+            return state[0]
+
+        # ---- The local term: ambient + light from every emitter ----
+        def local_term(self, scene, sampler, si, ray, response, active):
+            """(radiance of the local term at si, shadow rays cast)."""
+            fx = self.effects
+            width = dr.width(active) if is_jit() else 1
+            total = LightSum(index=full_width(mi.UInt32(0), width),
+                             radiance=mi.Spectrum(self.ambient) * response.albedo,
+                             cast=full_width(mi.UInt32(0), width))
+            if fx.delta_lights:
+                total = self.from_delta_lights(scene, si, ray, response, active, total)
+            if fx.sampled_lights:
+                total = self.from_sampled_lights(scene, sampler, si, ray, response, active, total)
+            return total.radiance, total.cast
 
         # ---- The Whitted tree, depth first in one loop ----
         def sample(self, scene, sampler, ray, medium=None, active=True):
             fx = self.effects if self.effects is not None else self.prepare(scene)
-            transmits = fx.refraction or fx.passthrough
-            two_children = fx.reflection and transmits  # only then is a child ever kept pending
+            kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, fx.passthrough),
+                                                (RayKind.REFRACTED, fx.refraction),
+                                                (RayKind.REFLECTED, fx.reflection)) if present]
             floor = self.offset_floor
             # The footprint rule's measure (`whitted.footprint`), on camera rays with differentials
             measuring = self.measure_footprints and fx.textures and isinstance(ray, mi.RayDifferential3f)
+            sees_emitters = fx.emitters_hit or fx.environment
+            uses_sampler = fx.local and fx.sampled_lights > 0
 
-            def one_hit(walk: TreeWalk):
+            def one_hit(walk: TreeWalk, sampler=None):
                 if measuring:  # the shading normal's derivatives give the surface's curvature
                     si = scene.ray_intersect(walk.ray, mi.RayFlags.All | mi.RayFlags.dNSdUV, False,
                                              walk.active)
@@ -376,91 +533,99 @@ def define():
 
                 # ---- Rays that leave the scene ----
                 walk.radiance += dr.select(walk.active & negate(hit),
-                                           walk.throughput * mi.Color3f(self.background), 0.0)
+                                           walk.throughput * mi.Spectrum(self.background), 0.0)
+
+                # ---- Emitters seen: an emitting shape hit, or the environment where it left ----
+                if sees_emitters:
+                    seen = walk.active & (walk.depth > 1) if self.hide_emitters else walk.active
+                    emitter = si.emitter(scene, seen)
+                    if is_jit() or emitter is not None:
+                        emitted = emitter.eval(si, seen)
+                        walk.radiance += dr.select(seen, walk.throughput * emitted, 0.0)
 
                 # ---- Ask the material (one virtual call) ----
-                response = ask(response_of, si, walk.ray, hit)
+                response = ask(response_of, si, walk.ray, hit, self.units)
                 if response is None:  # scalar variant, a miss
                     response = WhittedResponse.none(si)
 
-                # ---- Direct light ----
+                # ---- The local term ----
                 if fx.local:
                     shaded = hit & response.shaded
-                    local, shadow_rays = self.direct_light(scene, si, response, shaded)
+                    local, shadow_rays = self.local_term(scene, sampler, si, walk.ray, response, shaded)
                     walk.radiance += dr.select(shaded, walk.throughput * local, 0.0)
                     walk.rays[RayKind.SHADOW] += shadow_rays
 
                 # ---- The footprint rule: how many texture cells this pixel covers here ----
-                mirror_cone = through_cone = None
+                cones = {}
                 if measuring:
                     reach, width_here = footprint.on_surface(walk.cone, si)
                     visible = hit & (dr.max(walk.throughput) >= VISIBLE)
                     walk.rate = dr.maximum(walk.rate, ask(footprint.bsdf_rate, si, walk.ray, visible, reach))
-                    mirror_cone = footprint.bent(width_here, walk.cone.spread, si, True)
-                    through_cone = footprint.bent(width_here, walk.cone.spread, si, response.refracts)
+                    cones = {kind: footprint.bent(width_here, walk.cone.spread, si, kind != RayKind.PASSTHROUGH)
+                             for kind in kinds}
 
-                # ---- Children: the mirror and the transmitted branch ----
+                # ---- Children: straight on, refracted, mirror (followed in that order) ----
                 deeper = hit & (walk.depth < self.max_depth)
-                reflected = dr.zeros(mi.Bool, dr.width(hit)) if is_jit() else False
-                transmitted = reflected
-                if fx.reflection:
-                    mirror = Branch(spawn(si, response.reflect_dir, floor),
-                                    walk.throughput * response.reflect_weight, mirror_cone)
-                    reflected = deeper & dr.any(mirror.throughput > self.min_weight)
-                    walk.rays[RayKind.REFLECTED] += one_if(reflected)
-                if transmits:
-                    through = Branch(spawn(si, response.transmit_dir, floor),
-                                     walk.throughput * response.transmit_weight, through_cone)
-                    transmitted = deeper & dr.any(through.throughput > self.min_weight)
-                    walk.rays[RayKind.REFRACTED] += one_if(transmitted & response.refracts)
-                    walk.rays[RayKind.PASSTHROUGH] += one_if(transmitted & negate(response.refracts))
+                children = []
+                for kind in kinds:
+                    weight, direction = {
+                        RayKind.PASSTHROUGH: (response.pass_weight, -si.to_world(si.wi)),
+                        RayKind.REFRACTED: (response.refract_weight, response.refract_dir),
+                        RayKind.REFLECTED: (response.reflect_weight, response.reflect_dir)}[kind]
+                    child = Branch(spawn(si, direction, floor), walk.throughput * weight,
+                                   walk.depth + 1, cones.get(kind))
+                    going = deeper & dr.any(child.throughput > self.min_weight)
+                    walk.rays[kind] += one_if(going)
+                    children.append((child, going))
 
-                # ---- Follow the transmitted child; keep the mirror child pending if both ----
-                if two_children:
-                    keep_pending(walk, mirror, reflected & transmitted)
-                if transmits:
-                    walk.ray = dr.select(transmitted, through.ray, walk.ray)
-                    walk.throughput = dr.select(transmitted, through.throughput, walk.throughput)
+                # ---- Follow the first child that goes on; keep the others pending ----
+                ordered = rank(children, fx.branches)  # the k-th going child, k = 0, 1, ...
+                if ordered:
+                    (first, follows), *kept = ordered
+                    for child, where in reversed(kept):  # the second child resumes first
+                        keep(walk, child, where)
+                    walk.ray = dr.select(follows, first.ray, walk.ray)
+                    walk.throughput = dr.select(follows, first.throughput, walk.throughput)
+                    walk.depth = dr.select(follows, first.depth, walk.depth)
                     if measuring:
-                        walk.cone = dr.select(transmitted, through.cone, walk.cone)
-                if fx.reflection:
-                    follow = reflected & negate(transmitted)
-                    walk.ray = dr.select(follow, mirror.ray, walk.ray)
-                    walk.throughput = dr.select(follow, mirror.throughput, walk.throughput)
-                    if measuring:
-                        walk.cone = dr.select(follow, mirror.cone, walk.cone)
-                going_on = reflected | transmitted
-                walk.depth = dr.select(going_on, walk.depth + 1, walk.depth)
+                        walk.cone = dr.select(follows, first.cone, walk.cone)
+                    going_on = follows
+                else:
+                    going_on = dr.zeros(mi.Bool, dr.width(hit)) if is_jit() else False
 
-                # ---- A branch ended: resume the deepest pending child ----
-                if two_children:
-                    resume = walk.active & negate(going_on) & (walk.pending_mask != 0)
-                    resume_deepest(walk, resume)
-                    going_on |= resume
+                # ---- A branch ended: resume the last child kept ----
+                if walk.pending:
+                    back = walk.active & negate(going_on) & (walk.kept > 0)
+                    resume(walk, back)
+                    going_on |= back
                 walk.active = going_on
-                return (walk,)
+                return (walk, sampler) if uses_sampler else (walk,)
 
             width = dr.width(ray.d.x) if is_jit() else 1
-            slots = self.max_depth - 1 if two_children else 0  # children kept at depths 1 .. max_depth - 1
+            slots = (fx.branches - 1) * (self.max_depth - 1) if fx.branches > 1 else 0
             cone = None
             if measuring:  # a pinhole's cone: width 0, the angle to the next pixel's ray
                 spread = dr.maximum(dr.norm(ray.d_x - ray.d), dr.norm(ray.d_y - ray.d))
                 cone = footprint.Cone(full_width(mi.Float(0.0), width), full_width(spread, width))
-            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Color3f(0.0), width),
+            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Spectrum(0.0), width),
+                           full_width(mi.UInt32(0), width),
                            footprint.Cone(cone.width, cone.spread) if measuring else None)
             rays = [full_width(mi.UInt32(0), width) for _ in RayKind]
             rays[RayKind.CAMERA] = full_width(one_if(mi.Bool(active)), width)
             start = TreeWalk(ray=full_width(mi.Ray3f(ray), width),
-                             throughput=full_width(mi.Color3f(1.0), width),
+                             throughput=full_width(mi.Spectrum(1.0), width),
                              depth=full_width(mi.UInt32(1), width),
-                             radiance=full_width(mi.Color3f(0.0), width),
+                             radiance=full_width(mi.Spectrum(0.0), width),
                              active=full_width(mi.Bool(active), width),
-                             pending=[Branch(empty.ray, empty.throughput, empty.cone) for _ in range(slots)],
-                             pending_mask=full_width(mi.UInt32(0), width),
+                             pending=[Branch(empty.ray, empty.throughput, empty.depth, empty.cone)
+                                      for _ in range(slots)],
+                             kept=full_width(mi.UInt32(0), width),
                              rays=rays, cone=cone,
                              rate=full_width(mi.Float(0.0), width) if measuring else None)
-            (walk,) = dr.while_loop((start,), lambda walk: walk.active, one_hit,
-                                    labels=("walk",), label="whitted")
+            state = (start, sampler) if uses_sampler else (start,)
+            result = dr.while_loop(state, lambda walk, *rest: walk.active, one_hit,
+                                   labels=("walk", "sampler")[:len(state)], label="whitted")
+            walk = result[0]
 
             # ---- Ray statistics (per-lane counters summed once) ----
             for kind in RayKind:
@@ -477,8 +642,35 @@ def define():
             """Nothing to expose: the Whitted parameters are not differentiable scene data."""
 
         def to_string(self):
-            return (f"Whitted[max_depth={self.max_depth}, ambient={list(self.ambient)}, "
+            return (f"Whitted[max_depth={self.max_depth}, units={self.units}, "
+                    f"emitter_samples={self.emitter_samples}, ambient={list(self.ambient)}, "
                     f"falloff={self.falloff}, shadows={self.shadows}, shadow_mode={self.shadow_mode}, "
-                    f"background={list(self.background)}, min_weight={self.min_weight}]")
+                    f"hide_emitters={self.hide_emitters}, background={list(self.background)}, "
+                    f"min_weight={self.min_weight}]")
 
     return Whitted
+
+
+def chosen(mask, branch: Branch, other: Branch) -> Branch:
+    """``branch`` in lanes ``mask``, ``other`` elsewhere."""
+    cone = None if branch.cone is None else dr.select(mask, branch.cone, other.cone)
+    return Branch(dr.select(mask, branch.ray, other.ray), dr.select(mask, branch.throughput, other.throughput),
+                  dr.select(mask, branch.depth, other.depth), cone)
+
+
+def rank(children: list, most: int) -> list:
+    """[(branch, mask)] of the k-th child that goes on in each lane, k = 0 .. most - 1, from
+    ``children`` [(branch, goes)] in the order they are followed: the first to follow, the
+    others to keep. ``most``: the most children one surface spawns (no lane has more)."""
+    ranked = []
+    count = None  # per lane: going children seen so far
+    for child, goes in children:
+        for k in range(min(len(ranked) + 1, most)):
+            here = goes if count is None else goes & (count == k)
+            if k == len(ranked):
+                ranked.append((child, here))
+            else:
+                placed, where = ranked[k]
+                ranked[k] = (chosen(here, child, placed), where | here)
+        count = one_if(goes) if count is None else count + one_if(goes)
+    return ranked
