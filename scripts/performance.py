@@ -16,6 +16,10 @@
 5. What specialising the kernel saves: per stage at 1024x1024, the kernel's time and IR ops
    with the integrator's ``specialize`` true and false (medians of 5, the two interleaved in one
    process).
+6. Any Mitsuba scene: Mitsuba's own Cornell box (mi.cornell_box(), 512x512) at equal spp,
+   whitted at max_depth 1 (Mitsuba's units) against C++ ``direct`` with the same emitter samples
+   (bsdf_samples 0, and Mitsuba's default 1), and whitted at depth 6 against ``path``: warm
+   renders, medians of 7, interleaved.
 
 ``--quick`` runs smaller sizes (a smoke test of the script, not the figures).
 """
@@ -274,13 +278,61 @@ def specialised(size: int) -> None:
               flush=True)
 
 
+# The Cornell box's renders, in a fresh interpreter: warm medians, interleaved; one JSON line.
+MEASURE_CORNELL = r"""
+import json, statistics, sys, time
+import numpy as np
+import mitsuba as mi
+import whitted
+whitted.register()
+mi.set_log_level(mi.LogLevel.Error)
+task = json.loads(sys.argv[1])
+box = mi.cornell_box()
+box["sensor"]["film"]["width"] = box["sensor"]["film"]["height"] = task["size"]
+scene = mi.load_dict(box, parallel=False)
+integrators = {name: mi.load_dict(spec, parallel=False) for name, spec in task["integrators"].items()}
+times = {name: [] for name in integrators}
+means = {}
+for round in range(task["repeat"] + 1):  # the first round compiles
+    for name, integrator in integrators.items():
+        t = time.perf_counter()
+        image = np.array(mi.render(scene, integrator=integrator, spp=task["spp"]))
+        if round:
+            times[name].append(time.perf_counter() - t)
+        means[name] = float(image.mean())
+print(json.dumps({name: {"s": statistics.median(ts), "mean": means[name]} for name, ts in times.items()}))
+"""
+
+
+def any_scene(size: int, spp_values: list[int]) -> None:
+    print(f"\n## 6. Any Mitsuba scene: mi.cornell_box() at {size}x{size} (warm, medians of 7)\n")
+    print("| spp | whitted, depth 1, 1 emitter sample s | direct, emitter 1 bsdf 0 s | direct, emitter 1 "
+          "bsdf 1 s | whitted, depth 6 s | path, max_depth 7 s | mean: whitted / direct / path |")
+    print("|---|---|---|---|---|---|---|")
+    integrators = {
+        "whitted1": {"type": "whitted", "units": "mitsuba", "max_depth": 1},
+        "direct": {"type": "direct", "emitter_samples": 1, "bsdf_samples": 0},
+        "direct_mis": {"type": "direct", "emitter_samples": 1, "bsdf_samples": 1},
+        "whitted6": {"type": "whitted", "units": "mitsuba", "max_depth": 6},
+        "path": {"type": "path", "max_depth": 7},
+    }
+    for spp in spp_values:
+        task = {"size": size, "spp": spp, "repeat": 7, "integrators": integrators}
+        out = subprocess.run([sys.executable, "-c", MEASURE_CORNELL, json.dumps(task)], capture_output=True,
+                             text=True, cwd=ROOT, check=True).stdout
+        r = json.loads(out.strip().splitlines()[-1])
+        print(f"| {spp} | {r['whitted1']['s']:.3f} | {r['direct']['s']:.3f} | {r['direct_mis']['s']:.3f} | "
+              f"{r['whitted6']['s']:.3f} | {r['path']['s']:.3f} | {r['whitted1']['mean']:.4f} / "
+              f"{r['direct']['mean']:.4f} / {r['path']['mean']:.4f} |", flush=True)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes: a smoke test")
-    parser.add_argument("--only", type=int, choices=range(1, 6), action="append",
-                        help="run only these parts (1 to 5; repeatable)")
+    parser.add_argument("--only", type=int, choices=range(1, 7), action="append",
+                        help="run only these parts (1 to 6; repeatable)")
     args = parser.parse_args()
-    parts = set(args.only or range(1, 6))
+    parts = set(args.only or range(1, 7))
     import mitsuba
 
     print(f"# Performance (Mitsuba {mitsuba.__version__}, {os.cpu_count()} cores)")
@@ -294,6 +346,8 @@ def main() -> int:
         growth(args.quick)
     if 5 in parts:
         specialised(128 if args.quick else 1024)
+    if 6 in parts:
+        any_scene(128 if args.quick else 512, [4] if args.quick else [4, 16, 64])
     return 0
 
 

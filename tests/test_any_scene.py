@@ -236,28 +236,34 @@ def test_effects_of_a_scene_of_mitsubas_plugins_name_its_lights_and_lobes(tmp_pa
     assert effects.tinted_shadows  # through the mask's null lobe
 
 
-def largest_kernel(path) -> int:
-    import drjit as dr
-    import mitsuba as mi
-
-    from whitted.loading import load_scene
-
+LARGEST_KERNEL = """
+import sys
+import drjit as dr, mitsuba as mi, whitted
+whitted.register("llvm_ad_rgb")
+from whitted.loading import load_scene
+for path in sys.argv[1:]:
     scene = load_scene(path)
     dr.set_flag(dr.JitFlag.KernelHistory, True)
-    try:
-        dr.kernel_history()
-        mi.render(scene)
-        kernels = [k for k in dr.kernel_history() if str(k["type"]).endswith("JIT")]
-    finally:
-        dr.set_flag(dr.JitFlag.KernelHistory, False)
-    return max(k["operation_count"] for k in kernels)
+    dr.kernel_history()
+    mi.render(scene)
+    print(max(k["operation_count"] for k in dr.kernel_history() if str(k["type"]).endswith("JIT")))
+"""
 
 
-def test_a_scene_compiles_light_sampling_only_when_it_has_a_light_to_sample(tmp_path, llvm):
+def largest_kernels(*paths) -> list[int]:
+    """The IR operations of each scene's largest kernel, in a fresh process: Dr.Jit traces every
+    live BSDF of the process into each virtual call, so those of other tests would count too."""
+    result = subprocess.run([sys.executable, "-c", LARGEST_KERNEL, *map(str, paths)], capture_output=True,
+                            text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    return [int(line) for line in result.stdout.split()]
+
+
+def test_a_scene_compiles_light_sampling_only_when_it_has_a_light_to_sample(tmp_path):
     point = '<emitter type="point"><point name="position" x="0" y="1" z="0"/></emitter>'
     sphere = SPHERE.format(inside=GREY)
-    delta_only = largest_kernel(write_scene(tmp_path, scene_xml(point + sphere), "a.xml"))
-    with_lamp = largest_kernel(write_scene(tmp_path, scene_xml(point + sphere + LAMP), "b.xml"))
+    delta_only, with_lamp = largest_kernels(write_scene(tmp_path, scene_xml(point + sphere), "a.xml"),
+                                            write_scene(tmp_path, scene_xml(point + sphere + LAMP), "b.xml"))
     assert with_lamp > delta_only * 1.2, (delta_only, with_lamp)
 
 

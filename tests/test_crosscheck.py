@@ -3,7 +3,10 @@
 - Every scene under scenes/ (scenes/**/*.xml, so new hard cases join by themselves) is rendered at
   64x64 (the scene's spp) by the Mitsuba plugins (llvm_ad_rgb, float32) and by the numpy reference
   (float64) and compared with `whitted.compare.compare_images`, within the tolerances below. The ray
-  counts of each kind agree too.
+  counts of each kind agree too. The scenes of Mitsuba's own plugins (scenes/mitsuba/: area lights,
+  environments, microfacets, mask, ...) the reference does not model: it refuses each in one line
+  naming the file and an element, and they are checked against Mitsuba's own integrators instead
+  (tests/test_against_mitsuba.py, tests/test_mitsuba_hard_cases.py, which must name each).
 - Sensitivity: brief.xml with one thing changed on one side (the light moved by 1 unit, the glass
   ior 1.5 -> 1.45, the checker rounding trunc -> floor, the asin sphere mapping replaced by
   Mitsuba's own sphere uv) must break those tolerances, so the cross-check would have caught it.
@@ -32,7 +35,9 @@ SCENES = ROOT / "scenes"
 FAILURES = ROOT / "out" / "test-failures" / "crosscheck"
 SIZE = 64
 VARIANT = "llvm_ad_rgb"
-SCENE_FILES = sorted(SCENES.glob("**/*.xml"))
+ALL_SCENE_FILES = sorted(SCENES.glob("**/*.xml"))
+MITSUBA_SCENE_FILES = sorted((SCENES / "mitsuba").glob("**/*.xml"))  # not modelled by the reference
+SCENE_FILES = [path for path in ALL_SCENE_FILES if path not in MITSUBA_SCENE_FILES]
 
 # ---- Tolerances --------------------------------------------------------------------------------
 # Measured at 64x64 (brief, brief_original, stages 01-13; the hard/ scenes added since agree to
@@ -134,6 +139,25 @@ def test_engines_agree(path):
         summary = ", ".join(f"{k} {metrics[k]:.3g}" for k in TOLERANCES)
         pytest.fail(f"{scene_id(path)}: the engines disagree: {'; '.join(broken + rays)} "
                     f"({summary}); images and FLIP map saved in {folder}")
+
+
+@pytest.mark.parametrize("path", MITSUBA_SCENE_FILES, ids=scene_id)
+def test_the_reference_refuses_in_one_line_what_it_does_not_model(path):
+    from whitted.errors import WhittedError
+
+    with pytest.raises(WhittedError) as refusal:
+        render_file(path, size="8x8", engine="reference")
+    message = str(refusal.value)
+    assert "\n" not in message and message.startswith(str(path)) and "<" in message, message
+
+
+def test_every_scene_the_reference_refuses_is_checked_against_mitsubas_integrators():
+    """Each scene of scenes/mitsuba/ is named (by its file name) in a test file that checks it
+    against Mitsuba's own integrators: no shipped scene goes unchecked."""
+    checks = "".join((ROOT / "tests" / name).read_text()
+                     for name in ("test_against_mitsuba.py", "test_mitsuba_hard_cases.py"))
+    unchecked = [scene_id(path) for path in MITSUBA_SCENE_FILES if path.stem not in checks]
+    assert MITSUBA_SCENE_FILES and not unchecked, unchecked
 
 
 # ---- 2. Sensitivity: one change on one side breaks the tolerances ------------------------------
@@ -492,6 +516,11 @@ SMALL_SCENES = {
                                     + WALL.format('<bsdf type="diffuse"/>')),
     "twosided_conductor": small_scene(SPHERE.format('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>')
                                       + WALL.format('<bsdf type="diffuse"/>')),
+    # Mitsuba's diffuse and conductor are one-sided: seen from behind, a diffuse wall is lit by
+    # its ambient only and a conductor reflects nothing (the wall faces away from the camera)
+    "one_sided_from_behind": small_scene(
+        SPHERE.format('<bsdf type="conductor"/><boolean name="flip_normals" value="true"/>')
+        + WALL.format('<bsdf type="diffuse"/>').replace('<translate z="-5"/>', '<rotate y="1" angle="180"/><translate z="-5"/>')),
     # planar without min / max: the plugin's (0, 0) and (1, 1) (the reference crashed)
     "planar_defaults": small_scene(WALL.format(
         f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'

@@ -36,6 +36,9 @@ BLACK = {
         "sphere, and `direct` tests its shadow rays for any hit: the sphere is opaque to them",
     ("hard/light_in_passthrough.xml", "direct"): "the light is inside a pass-through sphere, "
         "opaque to the shadow rays of `direct` (`volpath` walks through it: see the volpath case)",
+    **{("mitsuba/hard/light_inside_mask.xml", name): "the point light is inside a mask sphere, which "
+       "the shadow rays of `direct`, `path` and `prb` see as opaque, and no path through its null "
+       "lobe meets a point light (`volpath` walks through it)" for name in ("direct", "path", "prb")},
 }
 
 

@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 
 import mitsuba as mi
 
-from .bsdfs.response import BRIEF, SMOOTH, is_ours, nested_bsdfs
+from .bsdfs.response import BRIEF, SMOOTH, holds_a_mask, is_ours, nested_bsdfs
 from .errors import WhittedError
 
 # Mitsuba's class names -> the XML plugin names a user writes (for the messages).
@@ -98,9 +98,22 @@ def lobe_effects(bsdf) -> set[str]:
     return effects
 
 
+def check_composition(bsdf) -> None:
+    """Refuse a bumpmap or normalmap around a mask: Mitsuba 3.9's mask samples one component
+    wrongly, and a bumped frame cannot be taken apart to ask the mask alone."""
+    for node in mi.traverse(bsdf).hierarchy:  # bsdf itself and everything inside it
+        if isinstance(node, mi.BSDF) and node.class_name() in ("BumpMap", "NormalMap") and holds_a_mask(node):
+            raise WhittedError(
+                f"{element('bsdf', node)} holds a <bsdf type=\"mask\">, whose branches Mitsuba 3.9 "
+                f"cannot give one lobe at a time through a {XML_NAMES[node.class_name()]}: put the "
+                f"mask outside it (<bsdf type=\"mask\"><bsdf type=\"{XML_NAMES[node.class_name()]}\">"
+                f"...), or render this scene with --integrator path")
+
+
 def bsdf_effects(bsdf, units: str = BRIEF) -> set[str]:
     """The effects one BSDF calls for: names of Effects fields, plus 'shadow_filter' (a shadow ray
     sees through it) and 'glass_filter' (it does in the brief's units only)."""
+    check_composition(bsdf)
     effects = {"textures"} if _textured(bsdf) else set()
     if units == BRIEF:
         ours = [bsdf] if is_ours(bsdf) else []

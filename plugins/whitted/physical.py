@@ -1,31 +1,31 @@
 """What Whitted's model leaves out: one scene rendered by ``whitted`` and by a path tracer.
 
-Whitted's model keeps the paths a 1980 ray tracer follows (local Phong light, mirror, refraction,
-pass-through) and fakes the rest with an ambient term; a path tracer integrates every path. Our
-BSDFs are both (`whitted.bsdfs.phong`): the Whitted response for ``whitted`` and a physically
-based BSDF for Mitsuba's integrators, so the same scene file renders both ways.
+Whitted's model keeps the paths a 1980 ray tracer follows (the local term toward each light,
+mirror, refraction, pass-through) and fakes the rest with an ambient term; a path tracer
+integrates every path. With the integrator's ``units`` "mitsuba", ``whitted`` renders exactly the
+part of Mitsuba's path space that Whitted's paths span (every BSDF's eval(), every emitter as
+Mitsuba defines it, branch weights in Radiance mode, no ambient), so ``path - whitted`` is the
+light Whitted's model leaves out: indirect light, caustics, the glossy paths it does not follow.
 
-Three things differ that are not the model: the light's falloff, its units, and the sampler. The
-brief's point light has no falloff (the ``whitted`` integrator's ``falloff`` "none"); Mitsuba's
-falls off as 1 / d^2. And Whitted's diffuse term kd I (n.l) is the radiance of a Lambertian
-surface (kd / pi) under an irradiance of pi I (n.l): a path tracer needs the light pi times as
-intense to show the same diffuse shading. So the comparison renders three images:
+One thing differs that is not the model: the brief's point light has no falloff, Mitsuba's falls
+off as 1 / d^2, and Whitted's diffuse term kd I (n.l) is the radiance of a Lambertian surface
+(kd / pi) under an irradiance of pi I (n.l). So the comparison renders three images:
 
 ==========  ========================================================================================
 ``brief``   ``whitted`` as the scene says (the image the brief asks for)
-``whitted`` ``whitted`` with ``falloff`` "inverse_square" and the light's intensity times d0^2
-``path``    Mitsuba's ``path`` (any integrator spec) with the light times pi d0^2, ``spp`` jittered samples
+``whitted`` ``whitted`` in Mitsuba's units (ambient 0, depth ``depth``), the light times pi d0^2
+``path``    Mitsuba's ``volpath`` (any integrator spec), the same light, ``spp`` jittered samples
 ==========  ========================================================================================
 
 d0 is the median distance from the (first) light to the surface points the camera sees: the
 light is as bright there as the brief's, nearer things brighter, farther things darker, in both
-of the last two images. Their direct diffuse light is then the same, and ``whitted`` against
-``path`` is the model alone: indirect light (the path tracer's) against the ambient term
-(Whitted's); the glass's light shadow (Whitted's tinted shadow ray goes straight through it)
-against its black one (no path from a floor point through delta glass reaches a point light:
-neither renders the caustic); the highlight, ks (r.v)^e in Whitted's model, ks (e + 2) / 2pi
-(r.v)^e (n.l) in the physical one; and the brief's materials whose kd + ks + reflectivity exceed 1,
-which the physical model scales down to conserve energy (the mirror sphere: 1 / 1.95).
+of the last two images. ``volpath`` is the path tracer because its shadow rays see through null
+lobes (the pass-through sphere's tinted shadow) as ``whitted``'s tinted ones do; ``path``'s see
+every surface as opaque. Neither renders the caustic of a delta light through glass (no sampled
+path reaches a point light through a delta lobe), so ``path - whitted`` is non-negative: what
+the brief's scene lacks is indirect light (the ambient term stands in for it), the light the
+mirror and glass would bounce onto the floor from lit surfaces, and the highlights' energy
+beyond Whitted's branches.
 
 Both ``whitted`` images use the scene's own n x n supersampling; ``path`` uses a jittered
 stratified sampler (a path tracer's bounces need random numbers that a grid of sub-cell centres
@@ -94,12 +94,18 @@ def whitted_with(scene, **changes):
     import mitsuba as mi
 
     it = scene.integrator()
-    settings = {"type": "whitted", "max_depth": it.max_depth, "ambient": list(it.ambient),
-                "falloff": it.falloff, "shadows": it.shadows, "shadow_mode": it.shadow_mode,
-                "background": list(it.background), "min_weight": it.min_weight}
+    settings = {"type": "whitted", "max_depth": it.max_depth, "units": it.units, "ambient": list(it.ambient),
+                "shadows": it.shadows, "shadow_mode": it.shadow_mode, "hide_emitters": it.hide_emitters,
+                "emitter_samples": it.emitter_samples, "background": list(it.background),
+                "min_weight": it.min_weight}
+    if it.units == "brief":
+        settings["falloff"] = it.falloff
     settings.update(changes)
+    if settings["units"] == "mitsuba":
+        settings.pop("falloff", None)
     for key in ("ambient", "background"):
-        settings[key] = mi.ScalarColor3f([float(np.ravel(c)[0]) for c in settings[key]])
+        settings[key] = mi.ScalarColor3f([float(np.ravel(c)[0]) for c in np.broadcast_to(
+            np.asarray(settings[key], dtype=object), (3,))])
     return mi.load_dict(settings, parallel=False)
 
 
@@ -122,8 +128,20 @@ def jittered_sensor(scene, spp: int, size: tuple[int, int] | None = None):
     }, parallel=False)
 
 
+PHYSICAL = "volpath"  # the path tracer of the comparison (see the module's manual)
+DEPTH = 16             # whitted's depth in the comparison; the path tracer's max_depth is one more
+
+
+def physical_integrator(integrator: str | None = None):
+    """The path tracer of the comparison: ``integrator`` (a --integrator spec), or volpath at
+    max_depth DEPTH + 1 (Mitsuba counts the emitter seen at the end of a path as a depth)."""
+    from .stock import load_integrator
+
+    return load_integrator(integrator or f"{PHYSICAL}:max_depth={DEPTH + 1}")
+
+
 def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
-                   integrator: str = "path", echo=None) -> dict:
+                   integrator: str | None = None, echo=None) -> dict:
     """Render the three images of the module's manual; returns them with times and metrics.
 
     ``echo``: called with a line of progress per render (or None).
@@ -135,12 +153,12 @@ def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
     from .compare import compare_images
     from .loading import load_scene
     from .render import size_overrides
-    from .stock import load_integrator
 
     whitted.register()
     scene = load_scene(scene_path, size_overrides(size))
-    physical = load_integrator(integrator)
-    results = {"scene": str(scene_path), "integrator": integrator, "spp": spp}
+    physical = physical_integrator(integrator)
+    name = integrator or PHYSICAL
+    results = {"scene": str(scene_path), "integrator": name, "spp": spp}
 
     def timed(label, **kwargs):
         if echo:
@@ -153,19 +171,19 @@ def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
     d0 = typical_distance(scene)
     results["d0"] = d0
     with scaled_lights(scene) as scale:
-        scale(d0 * d0)
-        matched = whitted_with(scene, falloff="inverse_square")
-        results["whitted"], results["whitted_s"] = timed("whitted with the 1/d^2 light",
-                                                         integrator=matched)
         scale(math.pi * d0 * d0)
-        results["path"], results["path_s"] = timed(f"{integrator} at {spp} spp", integrator=physical,
+        matched = whitted_with(scene, units="mitsuba", ambient=0.0, max_depth=DEPTH)
+        results["whitted"], results["whitted_s"] = timed("whitted in Mitsuba's units", integrator=matched)
+        results["path"], results["path_s"] = timed(f"{name} at {spp} spp", integrator=physical,
                                                    sensor=jittered_sensor(scene, spp))
     metrics = compare_images(results["whitted"], results["path"])
     results["flip_map"] = metrics.pop("flip_map")
     results["metrics"] = metrics
-    falloff = compare_images(results["brief"], results["whitted"])
-    falloff.pop("flip_map")
-    results["falloff_metrics"] = falloff
+    results["left_out"] = float(np.mean(results["path"] - results["whitted"]))
+    results["path_mean"] = float(np.mean(results["path"]))
+    model = compare_images(results["brief"], results["whitted"])
+    model.pop("flip_map")
+    results["falloff_metrics"] = model
     return results
 
 
@@ -181,9 +199,9 @@ def figure(results: dict, path) -> None:
     m = results["metrics"]
     panels = [
         (linear_to_srgb(results["brief"]), f"whitted, the brief's light\n({results['brief_s']:.2f} s)"),
-        (linear_to_srgb(results["whitted"]), f"whitted, 1/d² light\n({results['whitted_s']:.2f} s)"),
+        (linear_to_srgb(results["whitted"]), f"whitted, Mitsuba's units\n({results['whitted_s']:.2f} s)"),
         (linear_to_srgb(results["path"]),
-         f"{results['integrator']}, {results['spp']} spp, 1/d² light\n({results['path_s']:.1f} s)"),
+         f"{results['integrator']}, {results['spp']} spp\n({results['path_s']:.1f} s)"),
         (results["flip_map"], f"FLIP, whitted vs {results['integrator']}\nmean {m['flip_mean']:.3f}, "
                               f"ΔE2000 {m['de2000_mean']:.2f}"),
     ]
@@ -198,30 +216,23 @@ def figure(results: dict, path) -> None:
     plt.close(figure)
 
 
-def study_row(scene, width: int, height: int, spp: int, integrator: str = "path") -> dict:
-    """The study's row for the physical model: ``integrator`` at ``spp`` (the light times
-    pi d0^2) against the study's truth rendered with the same light (whitted, 16 x 16 rays,
-    depth 16, falloff inverse_square, the light times d0^2). Returns {time_s, compile_s, rays,
-    metrics}; the scene is left as it was."""
+def study_row(scene, width: int, height: int, spp: int, integrator: str | None = None) -> dict:
+    """The study's row for the physical model: ``integrator`` (default volpath, DEPTH + 1) at
+    ``spp`` against the study's truth rendered with the same light (whitted in Mitsuba's units,
+    16 x 16 rays, depth DEPTH), the light times pi d0^2 for both. Returns {time_s, compile_s,
+    rays, metrics}; the scene is left as it was."""
     import mitsuba as mi
 
     from . import supersampling
     from .compare import compare_images
-    from .stock import load_integrator
     from .timing import compile_seconds, kernel_history
 
-    whitted = scene.integrator()
-    saved = (whitted.falloff, whitted.max_depth, whitted.min_weight)
     d0 = typical_distance(scene)
-    physical = load_integrator(integrator)
+    physical = physical_integrator(integrator)
+    matched = whitted_with(scene, units="mitsuba", ambient=0.0, max_depth=DEPTH, min_weight=0.0)
     with scaled_lights(scene) as scale:
-        try:
-            scale(d0 * d0)
-            whitted.falloff, whitted.max_depth, whitted.min_weight = "inverse_square", 16, 0.0
-            truth = supersampling.render_uniform(scene, 16, width, height)
-        finally:
-            whitted.falloff, whitted.max_depth, whitted.min_weight = saved
         scale(math.pi * d0 * d0)
+        truth = supersampling.render_uniform(scene, 16, width, height, integrator=matched)
         sensor = jittered_sensor(scene, spp, (width, height))
         with kernel_history() as history:
             start = time.perf_counter()

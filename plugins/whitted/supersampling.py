@@ -222,10 +222,11 @@ def render_pixels(rays: CameraRays, xs: np.ndarray, ys: np.ndarray, n: int, *, s
     return rays.trace(xs, ys, 0, 0, n, n, mean=not samples, seed=seed)
 
 
-def render_uniform(scene, n: int, width: int, height: int) -> np.ndarray:
-    """n x n rays at the sub-cell centres of every pixel: (H, W, 3) float32."""
+def render_uniform(scene, n: int, width: int, height: int, integrator=None) -> np.ndarray:
+    """n x n rays at the sub-cell centres of every pixel: (H, W, 3) float32 (by the scene's
+    whitted integrator, or ``integrator``)."""
     ys, xs = np.mgrid[0:height, 0:width]
-    rays = prepared(scene, n, width=width, height=height)
+    rays = prepared(scene, n, integrator, width, height)
     values = render_pixels(rays, xs.ravel(), ys.ravel(), n)
     return values.reshape(height, width, 3).astype(np.float32)
 

@@ -55,7 +55,7 @@ import drjit as dr
 import mitsuba as mi
 
 from .. import params
-from .response import BRIEF, response_of, shadow_filter_of
+from .response import BRIEF, response_of, shadow_filter_of, stock_response
 
 
 def define():
@@ -95,6 +95,14 @@ def define():
         def whitted_response(self, si, active=True):
             transmittance = self.transmittance.eval(si, active)
             response = response_of(self.nested, si, active, BRIEF).scaled(1.0 - transmittance)
+            response.pass_weight = transmittance + response.pass_weight
+            return response
+
+        def composed_response(self, si, active=True, mode=mi.TransportMode.Radiance):
+            """Its response through Mitsuba's interface (Mitsuba's units, or inside one of
+            Mitsuba's compositions): its nested BSDF's, times 1 - T, and T straight on."""
+            transmittance = self.transmittance.eval(si, active)
+            response = stock_response(self.nested, si, active, mode).scaled(1.0 - transmittance)
             response.pass_weight = transmittance + response.pass_weight
             return response
 

@@ -27,17 +27,23 @@ Every other BSDF answers through its own methods (`stock_response`), whatever it
 it is composed (twosided, blendbsdf, mask, bumpmap, normalmap, ...):
 
 - its smooth lobes (diffuse, glossy) are its local term, ``eval()`` toward each light
-  (`local_eval_of`); ``albedo`` is its ``eval_diffuse_reflectance`` (what the ambient lights);
-- its delta lobes are the branches, each weight from ``sample()`` restricted to one component
-  (``BSDFContext.component``), summed over the components of a kind: DeltaReflection (mirror,
-  the coat of plastic), DeltaTransmission (refraction); in the brief's units in Importance mode
-  (no 1/eta^2 radiance factor, as the brief), in Mitsuba's in Radiance mode (as ``path``);
-- its Null lobe (straight on: mask, thindielectric, null, passthrough) is ``pass_weight``, its
-  ``eval_null_transmission``.
+  (`local_eval_of`); ``albedo``, what the ambient lights, is its ``eval_diffuse_reflectance``
+  where it has no glossy lobe, and otherwise its smooth lobes' directional albedo at wi, a fixed
+  4 x 4 quadrature of its own ``sample()`` (Mitsuba's default eval_diffuse_reflectance, pi eval
+  toward the normal, is no reflectance for a glossy lobe: 5.9 for rough copper);
+- its delta and null lobes are the branches, each weight from ``sample()`` restricted to one
+  component (``BSDFContext.component``) on the side wi lies, summed over the components of a
+  kind: DeltaReflection (mirror, the coat of plastic), DeltaTransmission (refraction), Null
+  (straight on: mask, thindielectric, null, passthrough); in the brief's units in Importance mode
+  (no 1/eta^2 radiance factor, as the brief), in Mitsuba's in Radiance mode (as ``path``).
 
 Mitsuba's ``mask`` samples one component wrongly (3.9: restricted to a nested component it
-returns the null lobe), so a mask answers as opacity x its nested BSDF plus its null lobe, the
-opacity read back from the two ``eval_null_transmission``.
+returns its null lobe, restricted to the null lobe nothing), and so does every BSDF that
+forwards a component to a mask inside it. So a mask answers as opacity x its nested BSDF plus
+(1 - opacity) straight on, the opacity read back from the two ``eval_null_transmission``; a
+``blendbsdf`` with a mask inside answers as the mix of its nested BSDFs' answers (its weight as
+blendbsdf reads it), and ``passthrough`` always does (1 - T, T). A ``bumpmap`` or ``normalmap`` around a
+mask cannot be taken apart (its frame is its own) and is refused when the scene is read.
 
 `shadow_filter_of(bsdf, si, units)` is the colour a shadow ray keeps when it crosses the surface
 in the "tinted" shadow mode. Brief units: our plugin's ``shadow_filter``; for Mitsuba's BSDFs the
@@ -132,46 +138,131 @@ def response_of(bsdf, si, active=True, units: str = BRIEF) -> WhittedResponse:
     return stock_response(bsdf, si, active, transport_mode(units))
 
 
-def _delta_lobes(bsdf, si, flag, mode, active):
+def component_sides(bsdf) -> list[tuple[bool, bool]]:
+    """For each component of ``bsdf``: (answers when wi is on the front, ... on the back) when
+    sampled alone. Mitsuba's twosided numbers its components front then back, but with one
+    nested BSDF it passes an index on to it unchanged on both sides (its back half answers
+    nothing), and with two it subtracts the front's count on the back side (a front index wraps
+    to "every component"); compositions pass their nested ones' on."""
+    name = bsdf.class_name()
+    inner = nested_bsdfs(bsdf) if name in ("TwoSidedBRDF", "BlendBSDF", "BumpMap", "NormalMap") else []
+    if name == "TwoSidedBRDF" and len(inner) == 1:
+        count = inner[0].component_count()
+        return [(True, True)] * count + [(False, False)] * count
+    if name == "TwoSidedBRDF":
+        return ([(True, False)] * inner[0].component_count() + [(False, True)] * inner[1].component_count())
+    if inner:  # blendbsdf (its two, in order), bumpmap, normalmap (the one inside)
+        return [sides for nested in inner for sides in component_sides(nested)]
+    if registry.is_plugin(bsdf, "passthrough"):
+        return component_sides(bsdf.nested) + [(True, True)]
+    return [(True, True)] * bsdf.component_count()
+
+
+def _lobes(bsdf, si, flag, mode, active):
     """(summed weight, world direction) of the components of ``bsdf`` whose lobe is ``flag``
-    (DeltaReflection or DeltaTransmission), each sampled deterministically on its own."""
+    (DeltaReflection, DeltaTransmission or Null), each sampled deterministically on its own,
+    where it answers for the side wi lies on (`component_sides`)."""
     weight, direction = mi.Spectrum(0.0), -si.to_world(si.wi)
-    for component in range(bsdf.component_count()):
-        if not mi.has_flag(bsdf.flags(component), flag):
+    front = mi.Frame3f.cos_theta(si.wi) >= 0
+    for component, (on_front, on_back) in enumerate(component_sides(bsdf)):
+        if not mi.has_flag(bsdf.flags(component), flag) or not (on_front or on_back):
             continue
+        on_its_side = True if on_front and on_back else dr.select(front, on_front, on_back)
         ctx = mi.BSDFContext(mode)
         ctx.component = component
-        sample, value = bsdf.sample(ctx, si, 0.5, mi.Point2f(0.5), active)
-        ok = active & (sample.pdf > 0) & mi.has_flag(sample.sampled_type, flag)
+        sample, value = bsdf.sample(ctx, si, 0.5, mi.Point2f(0.5), active & on_its_side)
+        ok = active & on_its_side & (sample.pdf > 0) & mi.has_flag(sample.sampled_type, flag)
         weight += dr.select(ok, value, 0.0)
         direction = dr.select(ok, si.to_world(sample.wo), direction)
     return weight, direction
 
 
-def stock_response(bsdf, si, active=True, mode=mi.TransportMode.Importance) -> WhittedResponse:
-    """The Whitted response of a BSDF through Mitsuba's BSDF interface (see the module's manual)."""
-    response = WhittedResponse.none(si)
-    flags = bsdf.flags()
-    if bsdf.class_name() == "MaskBSDF":
+QUADRATURE = 4  # the albedo of a glossy lobe: QUADRATURE x QUADRATURE stratified samples
+LATTICE = 5     # the lobe choice of sample k: (5 k mod 16 + 0.5) / 16, unrelated to the grid
+
+
+def smooth_albedo(bsdf, si, mode, active):
+    """What a uniform light of radiance 1 reflects toward wi through the smooth lobes: the
+    BSDF's eval_diffuse_reflectance where it has no glossy lobe, else its directional albedo,
+    the mean of its own sample() weights over a fixed stratified grid (a quadrature)."""
+    if not mi.has_flag(bsdf.flags(), mi.BSDFFlags.Glossy):
+        return bsdf.eval_diffuse_reflectance(si, active)
+    ctx = mi.BSDFContext(mode, int(SMOOTH))
+    total = mi.Spectrum(0.0)
+    count = QUADRATURE * QUADRATURE
+    for k in range(count):
+        i, j = divmod(k, QUADRATURE)
+        at = mi.Point2f((i + 0.5) / QUADRATURE, (j + 0.5) / QUADRATURE)
+        # the lobe choice stratified too, in an order unrelated to the grid's (a lattice)
+        choice = ((k * LATTICE) % count + 0.5) / count
+        sample, value = bsdf.sample(ctx, si, choice, at, active)
+        total += dr.select(active & (sample.pdf > 0), value, 0.0)
+    return total / QUADRATURE ** 2
+
+
+def holds_a_mask(bsdf) -> bool:
+    """A Mitsuba mask somewhere inside ``bsdf`` (not ``bsdf`` itself)."""
+    return any(node.class_name() == "MaskBSDF" for node in mi.traverse(bsdf).hierarchy if node is not bsdf)
+
+
+def mixed(first: WhittedResponse, second: WhittedResponse, weight) -> WhittedResponse:
+    """(1 - weight) first + weight second: the response of a mix of two surfaces."""
+    a, b = first.scaled(1.0 - weight), second.scaled(weight)
+    return WhittedResponse(shaded=a.shaded | b.shaded, phong=mi.Bool(False),
+                           albedo=a.albedo + b.albedo, ks=a.ks + b.ks, exponent=a.exponent,
+                           reflect_weight=a.reflect_weight + b.reflect_weight,
+                           reflect_dir=dr.select(dr.any(b.reflect_weight > 0), b.reflect_dir, a.reflect_dir),
+                           refract_weight=a.refract_weight + b.refract_weight,
+                           refract_dir=dr.select(dr.any(b.refract_weight > 0), b.refract_dir, a.refract_dir),
+                           pass_weight=a.pass_weight + b.pass_weight)
+
+
+def composed_response(bsdf, si, active, mode):
+    """The response of a composition as the mix of its parts' (see the module's manual), or
+    None where Mitsuba's own component sampling answers right."""
+    name = bsdf.class_name()
+    if name == "MaskBSDF":
         (nested,) = nested_bsdfs(bsdf)
         inner = stock_response(nested, si, active, mode)
-        through, inner_through = bsdf.eval_null_transmission(si, active), inner.pass_weight
+        through = bsdf.eval_null_transmission(si, active)
+        nested_through = nested.eval_null_transmission(si, active)
         # null = 1 - opacity (1 - nested null): the opacity, read back through Mitsuba's methods
-        opacity = dr.select(inner_through < 1, (1.0 - through) / dr.maximum(1.0 - inner_through, 1e-30), 0.0)
+        opacity = dr.select(nested_through < 1, (1.0 - through) / dr.maximum(1.0 - nested_through, 1e-30), 0.0)
         response = inner.scaled(opacity)
-        response.pass_weight = through
+        response.pass_weight = (1.0 - opacity) + response.pass_weight
         return response
+    if registry.is_plugin(bsdf, "passthrough"):  # ours: its nested surface, and T straight on
+        return bsdf.composed_response(si, active, mode)
+    if not holds_a_mask(bsdf):
+        return None
+    if name == "BlendBSDF":
+        first, second = nested_bsdfs(bsdf)
+        (weight,) = [node for node, (parent, _) in mi.traverse(bsdf).hierarchy.items()
+                     if parent is bsdf and isinstance(node, mi.Texture)]
+        share = dr.clip(weight.eval_1(si, active), 0.0, 1.0)  # as Mitsuba's blendbsdf reads it
+        return mixed(stock_response(first, si, active, mode), stock_response(second, si, active, mode), share)
+    return None  # a bumpmap or normalmap around a mask: refused when the scene is read (effects);
+    # a twosided holds no mask (Mitsuba refuses a nested null lobe there)
+
+
+def stock_response(bsdf, si, active=True, mode=mi.TransportMode.Importance) -> WhittedResponse:
+    """The Whitted response of a BSDF through Mitsuba's BSDF interface (see the module's manual)."""
+    composed = composed_response(bsdf, si, active, mode)
+    if composed is not None:
+        return composed
+    response = WhittedResponse.none(si)
+    flags = bsdf.flags()
     if mi.has_flag(flags, SMOOTH):
         response.shaded = mi.Bool(True)
-        response.albedo = bsdf.eval_diffuse_reflectance(si, active)
+        response.albedo = smooth_albedo(bsdf, si, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
-        response.reflect_weight, response.reflect_dir = _delta_lobes(
+        response.reflect_weight, response.reflect_dir = _lobes(
             bsdf, si, mi.BSDFFlags.DeltaReflection, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
-        response.refract_weight, response.refract_dir = _delta_lobes(
+        response.refract_weight, response.refract_dir = _lobes(
             bsdf, si, mi.BSDFFlags.DeltaTransmission, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.Null):
-        response.pass_weight = bsdf.eval_null_transmission(si, active)
+        response.pass_weight, _ = _lobes(bsdf, si, mi.BSDFFlags.Null, mode, active)
     return response
 
 

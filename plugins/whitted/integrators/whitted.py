@@ -101,8 +101,11 @@ split F / (1 - F) (F = 1 at total internal reflection), with no eta^2 radiance f
 sampled radiance for every BSDF, ours included, and every branch weight is its BSDF's in
 Radiance mode. Then, with ambient 0 (its default there), this integrator is exactly the part of
 the path space that ``path`` samples which Whitted's paths span: ``path - whitted`` is the light
-Whitted leaves out (indirect light, caustics), and at max_depth 1 it equals ``direct`` with
-emitter sampling only.
+Whitted leaves out (indirect light, caustics). Depths: ``path`` at max_depth D + 1 holds every
+path of ``whitted`` at D (both count the hit that sees an emitter, but ``path`` samples lights
+at hits 1 .. D only); at max_depth 1 and shadow_mode "opaque", ``whitted`` equals ``direct``
+with emitter sampling only (``bsdf_samples`` 0; with delta lights ``emitter_samples`` 1, as
+Mitsuba 3.9's ``direct`` adds a delta light once per emitter sample).
 
 Before rendering, the integrator reads the scene into an `Effects` record and traces only the
 kernel sections that record names (delta lights, sampled lights, emitters hit, the environment,
@@ -489,9 +492,13 @@ def define():
 
         def over_lights(self, total: LightSum, response, count: int, add_one, extra: tuple, label: str):
             """``add_one`` for state.index = 0 .. count - 1: a symbolic loop (one copy of its body,
-            however many lights). The material's response is loop state too, though the loop only
-            reads it: forward-mode derivatives of what the loop reads from outside are lost
-            (Dr.Jit 1.5); ``extra`` (the sampler) is carried as loop state."""
+            however many lights), or one plain call where count is 1 (the common case: one light,
+            one sample; a loop there costs its overhead for nothing). The material's response is
+            loop state too, though the loop only reads it: forward-mode derivatives of what the
+            loop reads from outside are lost (Dr.Jit 1.5); ``extra`` (the sampler) is carried as
+            loop state."""
+            if count == 1:
+                return add_one(total, response, *extra)[0]
             state = dr.while_loop((total, response, *extra), lambda state, *rest: state.index < count,
                                   add_one, labels=("state", "response", *("extra",) * len(extra)),
                                   label=label)
@@ -502,8 +509,9 @@ def define():
             """(radiance of the local term at si, shadow rays cast)."""
             fx = self.effects
             width = dr.width(active) if is_jit() else 1
-            total = LightSum(index=full_width(mi.UInt32(0), width),
-                             radiance=mi.Spectrum(self.ambient) * response.albedo,
+            ambient = mi.Spectrum(self.ambient) * response.albedo if any(self.ambient) else \
+                full_width(mi.Spectrum(0.0), width)  # no ambient (Mitsuba's units): no albedo asked
+            total = LightSum(index=full_width(mi.UInt32(0), width), radiance=ambient,
                              cast=full_width(mi.UInt32(0), width))
             if fx.delta_lights:
                 total = self.from_delta_lights(scene, si, ray, response, active, total)
@@ -623,9 +631,12 @@ def define():
                              rays=rays, cone=cone,
                              rate=full_width(mi.Float(0.0), width) if measuring else None)
             state = (start, sampler) if uses_sampler else (start,)
-            result = dr.while_loop(state, lambda walk, *rest: walk.active, one_hit,
-                                   labels=("walk", "sampler")[:len(state)], label="whitted")
-            walk = result[0]
+            if self.max_depth == 1 or not kinds:  # no branch is ever followed: one hit, no loop
+                walk = one_hit(*state)[0]
+            else:
+                result = dr.while_loop(state, lambda walk, *rest: walk.active, one_hit,
+                                       labels=("walk", "sampler")[:len(state)], label="whitted")
+                walk = result[0]
 
             # ---- Ray statistics (per-lane counters summed once) ----
             for kind in RayKind:

@@ -18,11 +18,13 @@ class Phong:  # also `diffuse`: kd = reflectance, ks = 0, reflectivity = 0
     ks: np.ndarray
     exponent: float
     reflectivity: np.ndarray
+    one_sided: bool = False  # Mitsuba's diffuse: lit on its front side only (unless in a twosided)
 
 
 @dataclass(eq=False)
 class Conductor:  # a perfect mirror
     specular_reflectance: np.ndarray
+    one_sided: bool = True  # Mitsuba's conductor reflects on its front side only (unless in a twosided)
 
 
 @dataclass(eq=False)
@@ -65,6 +67,7 @@ class Integrator:
     max_depth: int = 6
     ambient: np.ndarray = field(default_factory=lambda: np.full(3, 0.2))
     falloff: str = "none"
+    units: str = "brief"  # the reference renders the brief's units only
     shadows: bool = True
     shadow_mode: str = "tinted"
     background: np.ndarray = field(default_factory=lambda: np.zeros(3))

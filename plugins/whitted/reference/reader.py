@@ -11,6 +11,7 @@ applied after the ones before it, M = T_new @ M.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from pathlib import Path
@@ -357,7 +358,7 @@ class Reader:
                          p.float("exponent", 50.0, positive=True),
                          p.rgb("reflectivity", 0.0, unit=True))
         elif kind == "diffuse":
-            bsdf = Phong(p.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3))
+            bsdf = Phong(p.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3), one_sided=True)
         elif kind == "conductor":
             if p.string("material", "none") != "none" or "eta" in p.values or "k" in p.values:
                 self.fail(elem, "only material='none' (a perfect mirror) is supported by the reference")
@@ -373,11 +374,13 @@ class Reader:
             nested = self.bsdf(inner[0]) if inner else Phong(Constant(np.ones(3)), np.ones(3), 50.0,
                                                                np.zeros(3))
             bsdf = Passthrough(p.texture("transmittance", 0.5, unit=True), nested)
-        elif kind == "twosided":  # both sides behave alike in this model anyway
+        elif kind == "twosided":  # the nested BSDF, on both sides alike
             inner = p.nested("bsdf")
             if len(inner) != 1:
                 self.fail(elem, "needs exactly one nested bsdf")
             bsdf = self.bsdf(inner[0])
+            if hasattr(bsdf, "one_sided"):
+                bsdf = dataclasses.replace(bsdf, one_sided=False)
         else:
             self.fail(elem, "unsupported bsdf type (phong, passthrough, diffuse, conductor, "
                             "dielectric, thindielectric, twosided)")
@@ -440,12 +443,18 @@ class Reader:
         it = Integrator(
             max_depth=p.integer("max_depth", 6, minimum=1, maximum=32), ambient=p.rgb("ambient", 0.2),
             falloff=p.string("falloff", "none", ("none", "inverse_square")),
+            units=p.string("units", "brief", ("brief", "mitsuba")),
             shadows=p.boolean("shadows", True),
             shadow_mode=p.string("shadow_mode", "tinted", ("tinted", "opaque")),
             background=p.rgb("background", 0.0), min_weight=p.float("min_weight", 0.0))
         p.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
+        p.integer("emitter_samples", 1, minimum=1)  # for sampled lights, which the reference refuses
+        p.boolean("hide_emitters", False)  # point lights are never seen: the same image either way
         if it.min_weight < 0:
             self.fail(elem, "parameter 'min_weight' must be >= 0")
+        if it.units != "brief":
+            self.fail(elem, "the reference renders the brief's units only: render units 'mitsuba' "
+                            "with the mitsuba engine")
         p.done()
         return it
 

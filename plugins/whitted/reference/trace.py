@@ -196,13 +196,15 @@ class Tracer:
         """ambient kd + sum_j S_j E_j (kd max(0, n.l) + ks max(0, r.v)^exponent [n.l > 0])."""
         kd = bsdf.kd.eval(hit)
         radiance = self.it.ambient * kd
+        # A one-sided surface (Mitsuba's diffuse) is lit only where the ray meets its front.
+        front = dot(hit.ns, hit.d) < 0 if bsdf.one_sided else np.ones(len(hit.p), dtype=bool)
         for light in self.scene.lights:
             to_light = light.position - hit.p
             dist = np.linalg.norm(to_light, axis=1)
             # A light exactly on the point (dist 0) has no direction: it does not light it.
             l = to_light / np.where(dist > 0, dist, 1.0)[:, None]
             cos = dot(hit.n, l)
-            lit = (cos > 0) & (dist > 0)
+            lit = (cos > 0) & (dist > 0) & front
             if not lit.any():
                 continue
             e = light.intensity / (dist[lit, None] ** 2 if self.it.falloff == "inverse_square" else 1.0)
@@ -217,8 +219,9 @@ class Tracer:
         k, d, n = len(hit.p), hit.d, hit.n
         if isinstance(bsdf, Phong):
             return self.phong(bsdf, hit), [("reflected", mirror(d, n), np.broadcast_to(bsdf.reflectivity, (k, 3)))]
-        if isinstance(bsdf, Conductor):
-            return np.zeros((k, 3)), [("reflected", mirror(d, n), np.broadcast_to(bsdf.specular_reflectance, (k, 3)))]
+        if isinstance(bsdf, Conductor):  # one-sided (Mitsuba's): no reflection from its back
+            front = dot(hit.ns, d) < 0 if bsdf.one_sided else np.ones(k, dtype=bool)
+            return np.zeros((k, 3)), [("reflected", mirror(d, n), front[:, None] * bsdf.specular_reflectance)]
         if isinstance(bsdf, Passthrough):
             t = bsdf.transmittance.eval(hit)
             local, children = self.shade(bsdf.nested, hit)

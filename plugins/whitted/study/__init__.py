@@ -56,7 +56,7 @@ __all__ = ["ADAPTIVE_N", "METRICS", "PHYSICAL_SPP", "SWEEPS", "TRUTH", "adaptive
 def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/study"), repeat: int = 3,
               variant: str | None = None, check: bool = True, check_side: int = CHECK_SIDE,
               progress=None, show_progress: bool = True, physical_spp: int = PHYSICAL_SPP,
-              physical: str = "path") -> dict:
+              physical: str | None = None) -> dict:
     """The whole study: returns {"scene", "variant", "truth", "check", "runs"} and writes the files.
 
     ``physical_spp``: samples per pixel of the physical model's row (`whitted.physical.study_row`,
@@ -106,12 +106,12 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
         if physical_spp > 0:
             from ..physical import study_row
 
-            bar.show(f"{physical} at {physical_spp} spp")
+            bar.show(f"{physical or 'volpath'} at {physical_spp} spp")
             row = study_row(scene, width, height, physical_spp, physical)
             runs.append(Run("physical", physical_spp, Setting(physical_spp, -1, 0.0, width, height),
                             row["time_s"], row["compile_s"], row["rays"], None,
                             metrics_row(row["metrics"])))
-            bar.step(f"{physical} at {physical_spp} spp")
+            bar.step(f"{physical or 'volpath'} at {physical_spp} spp")
 
     report = {"scene": str(scene_path), "variant": chosen, "width": width, "height": height,
               "repeat": repeat, "base": base.__dict__,

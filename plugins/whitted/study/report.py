@@ -131,11 +131,11 @@ def markdown(report: dict) -> str:
     if physical:
         r = physical[0]
         lines += ["", f"The physical row is what Whitted's model leaves out (`whitted.physical`): Mitsuba's "
-                      f"path tracer at {r['n']} jittered samples per pixel against a truth of its own, the "
-                      f"whitted integrator at the truth's settings with the same light (falloff 1/d², the "
-                      f"light times d0², and π d0² for the path tracer, d0 the median light distance of "
-                      f"what the camera sees). Its error is the model's, not a knob's: indirect light "
-                      f"against ambient, the glass's black shadow and the highlights' normalisation."]
+                      f"volpath at {r['n']} jittered samples per pixel against a truth of its own, the "
+                      f"whitted integrator in Mitsuba's units (no ambient, depth 16, 16x16 rays) with the "
+                      f"same light (its intensity times π d0², d0 the median light distance of what the "
+                      f"camera sees). Its error is the model's, not a knob's: the indirect light and "
+                      f"glossy paths that Whitted's branches do not follow."]
     verdicts = verdict_lines(rows)
     if verdicts:
         lines += ["", f"Against uniform {ADAPTIVE_N}x{ADAPTIVE_N}, each adaptive knob:", "", *verdicts]
