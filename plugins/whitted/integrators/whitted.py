@@ -338,11 +338,11 @@ def define():
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
             self.offset_floor = OFFSET_FLOOR * max(0.0, extent)
-            delta, sampled = lights_of(scene, "delta"), lights_of(scene, "sampled")
+            self.delta_indices, self.sampled_indices = lights_of(scene, "delta"), lights_of(scene, "sampled")
             table = mi.UInt32 if is_jit() else list
-            self.delta_lights, self.sampled_lights = table(delta), table(sampled)
+            self.delta_lights, self.sampled_lights = table(self.delta_indices), table(self.sampled_indices)
             self.light_choice = mi.DiscreteDistribution(
-                [scene.emitters()[i].sampling_weight() for i in sampled]) if sampled else None
+                [scene.emitters()[i].sampling_weight() for i in self.sampled_indices]) if self.sampled_indices else None
             return self.effects
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
@@ -449,7 +449,7 @@ def define():
             positional_brief = self.units == BRIEF and self.falloff == "none"
 
             def add_one(state: LightSum, response):
-                emitter = self.light_at(scene, self.delta_lights, state.index)
+                emitter = self.light_at(scene, self.delta_lights, self.delta_indices, state.index)
                 ds, emitted = emitter.sample_direction(si, mi.Point2f(0.5), active)
                 if positional_brief:  # the brief's light: its intensity at any distance
                     positional = mi.has_flag(emitter.flags(), mi.EmitterFlags.DeltaPosition)
@@ -469,12 +469,17 @@ def define():
             share = 1.0 / self.emitter_samples
 
             def add_one(state: LightSum, response, sampler):
-                index, chosen = self.light_choice.sample_pmf(sampler.next_1d(active), active)
-                emitter = self.light_at(scene, self.sampled_lights, index)
-                ds, emitted = emitter.sample_direction(si, sampler.next_2d(active), active)
-                weight = share / dr.maximum(chosen, 1e-30)
+                sample = sampler.next_2d(active)
+                if len(self.sampled_indices) == 1:  # the one light: nothing to choose
+                    index, weight = 0, share
+                else:  # one light by its sampling weight, the sample's x reused (as Mitsuba does)
+                    index, reused, chosen = self.light_choice.sample_reuse_pmf(sample.x, active)
+                    sample = mi.Point2f(reused, sample.y)
+                    weight = share / dr.maximum(chosen, 1e-30)
+                emitter = self.light_at(scene, self.sampled_lights, self.sampled_indices, index)
+                ds, emitted = emitter.sample_direction(si, sample, active)
                 radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted * weight,
-                                                   True, active & (ds.pdf > 0) & (chosen > 0))
+                                                   True, active & (ds.pdf > 0))
                 state.radiance += radiance
                 state.cast += cast
                 state.index += 1
@@ -484,11 +489,12 @@ def define():
             return self.over_lights(total, response, self.emitter_samples, add_one, (sampler,),
                                     "whitted_sampled_lights")
 
-        def light_at(self, scene, table, index):
-            """The emitter whose scene index is ``table[index]`` (an EmitterPtr in the JIT variants)."""
-            if is_jit():
-                return dr.gather(mi.EmitterPtr, scene.emitters_dr(), dr.gather(mi.UInt32, table, index))
-            return scene.emitters()[table[int(index)]]
+        def light_at(self, scene, table, indices: list, index):
+            """The emitter whose scene index is ``indices[index]``: the emitter itself where there
+            is one (a plain call), else an EmitterPtr gathered through ``table`` (a virtual call)."""
+            if len(indices) == 1 or not is_jit():
+                return scene.emitters()[indices[0 if len(indices) == 1 else int(index)]]
+            return dr.gather(mi.EmitterPtr, scene.emitters_dr(), dr.gather(mi.UInt32, table, index))
 
         def over_lights(self, total: LightSum, response, count: int, add_one, extra: tuple, label: str):
             """``add_one`` for state.index = 0 .. count - 1: a symbolic loop (one copy of its body,
