@@ -290,6 +290,25 @@ def resume(walk: TreeWalk, where) -> None:
     walk.kept -= one_if(where)
 
 
+def python_sigint_handler_back() -> None:
+    """Put Python's SIGINT handler back in place at the C level before a nested render call.
+
+    Mitsuba's ``Integrator.render`` binding replaces the SIGINT handler for the render and keeps
+    the one it replaced in a single static variable. A Python integrator's ``render`` runs inside
+    that binding and calls the base class's, the same binding again: the inner call saves
+    Mitsuba's own handler as the one to restore, and Python's is lost for good. After such a
+    render Ctrl-C was swallowed, or cancelled an integrator that no longer existed (a
+    segfault). With Python's handler reinstalled first, the inner call saves and restores it,
+    and so does the outer one; during the render Ctrl-C cancels it, as with a C++ integrator."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        handler = signal.getsignal(signal.SIGINT)
+        if handler is not None:  # None: a handler not installed from Python, left as it is
+            signal.signal(signal.SIGINT, handler)
+
+
 def lights_of(scene, kind: str) -> list[int]:
     """Indices into scene.emitters() of the delta lights ("delta") or the sampled ones."""
     return [index for index, emitter in enumerate(scene.emitters())
@@ -347,6 +366,7 @@ def define():
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
             self.prepare(scene)
+            python_sigint_handler_back()
             return super().render(scene, sensor, seed, spp, develop, evaluate)
 
         def render_forward(self, scene, params, sensor=0, seed=0, spp=0):
