@@ -27,7 +27,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, render, save_failure, scene_xml, write_scene
+from conftest import ROOT, SCENES, largest_kernels, render, save_failure, scene_xml, write_scene
 
 RECORD = ROOT / "tests" / "data" / "brief_units_images.json"
 PLANE = """<shape type="rectangle">
@@ -192,11 +192,12 @@ SPHERE = '<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{inside}
 
 @pytest.mark.parametrize("inside, words", [
     ('<bsdf type="diffuse"/><medium type="homogeneous" name="interior"/>',
-     ["interior <medium>", "participating media", "--integrator volpath"]),
+     ["interior <medium>", "participating media", "mi.render(scene, integrator=mi.load_dict({'type': 'volpath'}))"]),
     ('<bsdf type="diffuse"/><emitter type="directionalarea"/>',
-     ['<emitter type="directionalarea">', "no ray", "--integrator ptracer"]),
+     ['<emitter type="directionalarea">', "no ray", "mi.render(scene, integrator=mi.load_dict({'type': 'ptracer'}))"]),
 ])
 def test_what_has_no_meaning_in_whitteds_model_is_refused_in_one_line(tmp_path, inside, words, llvm):
+    """From Python, the way out in Python's words (tests/test_bad_input.py: the CLI's)."""
     from whitted.errors import WhittedError
     from whitted.loading import load_scene
 
@@ -234,29 +235,6 @@ def test_effects_of_a_scene_of_mitsubas_plugins_name_its_lights_and_lobes(tmp_pa
     assert effects.emitters_hit and effects.environment and effects.evaluated and not effects.phong
     assert effects.reflection and effects.refraction and effects.passthrough and effects.branches == 3
     assert effects.tinted_shadows  # through the mask's null lobe
-
-
-LARGEST_KERNEL = """
-import sys
-import drjit as dr, mitsuba as mi, whitted
-whitted.register("llvm_ad_rgb")
-from whitted.loading import load_scene
-for path in sys.argv[1:]:
-    scene = load_scene(path)
-    dr.set_flag(dr.JitFlag.KernelHistory, True)
-    dr.kernel_history()
-    mi.render(scene)
-    print(max(k["operation_count"] for k in dr.kernel_history() if str(k["type"]).endswith("JIT")))
-"""
-
-
-def largest_kernels(*paths) -> list[int]:
-    """The IR operations of each scene's largest kernel, in a fresh process: Dr.Jit traces every
-    live BSDF of the process into each virtual call, so those of other tests would count too."""
-    result = subprocess.run([sys.executable, "-c", LARGEST_KERNEL, *map(str, paths)], capture_output=True,
-                            text=True, cwd=ROOT)
-    assert result.returncode == 0, result.stderr
-    return [int(line) for line in result.stdout.split()]
 
 
 def test_a_scene_compiles_light_sampling_only_when_it_has_a_light_to_sample(tmp_path):

@@ -10,7 +10,17 @@ sampled, emitting shapes, an environment), its BSDFs (by their lobes, or, for ou
 units, by what they say of themselves) and its sampler. Any emitter and any BSDF has a meaning in
 Whitted's model; what has none is refused here, in one line that names the element as the user
 wrote it and the way out: participating media (render with ``volpath``), emitters that no
-Whitted path can reach (``directionalarea``: ``ptracer``), polarised variants.
+Whitted path can reach (``directionalarea``: ``ptracer``), polarised variants. The refusal is a
+`Refusal`, a `WhittedError` that is also a RuntimeError, its message the reason; its way out is
+in the caller's words (`whitted.variant.speaking_to`): ``--integrator volpath`` for the
+command line, ``mi.render(scene, integrator=mi.load_dict({'type': 'volpath'}))`` for Python.
+
+How a refusal reaches a Python caller: `whitted.loading.load_scene` and the integrator's
+``prepare(scene)`` raise it as it is. Inside ``mi.render`` (which calls ``prepare``) a JIT
+variant's Dr.Jit wraps whatever the integrator raises, whatever its type, in its own
+RuntimeError ("drjit.custom(...): error while performing a custom differentiable operation"),
+the refusal its ``__cause__`` (printed above it when uncaught); a scalar variant's ``mi.render``
+raises the refusal itself. ``except RuntimeError`` catches both.
 """
 
 from __future__ import annotations
@@ -21,6 +31,11 @@ import mitsuba as mi
 
 from .bsdfs.response import BRIEF, SMOOTH, holds_a_mask, is_ours, nested_bsdfs
 from .errors import WhittedError
+from .variant import unpolarised, use_integrator, use_variant
+
+
+class Refusal(WhittedError, RuntimeError):
+    """What the whitted integrator will not render, and why, in one line (see the module's manual)."""
 
 # Mitsuba's class names -> the XML plugin names a user writes (for the messages).
 XML_NAMES = {
@@ -103,11 +118,11 @@ def check_composition(bsdf) -> None:
     wrongly, and a bumped frame cannot be taken apart to ask the mask alone."""
     for node in mi.traverse(bsdf).hierarchy:  # bsdf itself and everything inside it
         if isinstance(node, mi.BSDF) and node.class_name() in ("BumpMap", "NormalMap") and holds_a_mask(node):
-            raise WhittedError(
+            raise Refusal(
                 f"{element('bsdf', node)} holds a <bsdf type=\"mask\">, whose branches Mitsuba 3.9 "
                 f"cannot give one lobe at a time through a {XML_NAMES[node.class_name()]}: put the "
                 f"mask outside it (<bsdf type=\"mask\"><bsdf type=\"{XML_NAMES[node.class_name()]}\">"
-                f"...), or render this scene with --integrator path")
+                f"...), or render this scene with {use_integrator('path')}")
 
 
 def bsdf_effects(bsdf, units: str = BRIEF) -> set[str]:
@@ -130,20 +145,20 @@ def check_media(scene) -> None:
     """Refuse participating media: Whitted's rays cross empty space."""
     for sensor in scene.sensors():
         if sensor.get_medium() is not None:
-            raise WhittedError("the sensor sits in a <medium>: the whitted integrator renders no "
-                               "participating media; render this scene with --integrator volpath")
+            raise Refusal("the sensor sits in a <medium>: the whitted integrator renders no "
+                          f"participating media; render this scene with {use_integrator('volpath')}")
     for shape in scene.shapes():
         for side, medium in (("interior", shape.interior_medium()), ("exterior", shape.exterior_medium())):
             if medium is not None:
-                raise WhittedError(
+                raise Refusal(
                     f"{shape_name(shape)} has an {side} <medium>: the whitted integrator renders no "
-                    f"participating media; render this scene with --integrator volpath")
+                    f"participating media; render this scene with {use_integrator('volpath')}")
 
 
 def check_variant() -> None:
     if mi.is_polarized:
-        raise WhittedError(f"variant '{mi.variant()}' is polarised: the whitted integrator renders "
-                           f"unpolarised light (use an _rgb, _spectral or _mono variant)")
+        raise Refusal(f"variant '{mi.variant()}' is polarised: the whitted integrator renders "
+                      f"unpolarised light; use {use_variant(unpolarised(mi.variant()))}")
 
 
 def emitter_kind(emitter) -> str:
@@ -151,9 +166,9 @@ def emitter_kind(emitter) -> str:
     refusal for an emitter no Whitted path can reach."""
     flags = emitter.flags()
     if mi.has_flag(flags, DELTA_LIGHT) and mi.has_flag(flags, mi.EmitterFlags.Surface):
-        raise WhittedError(f"{element('emitter', emitter)} emits in one direction from a surface, "
-                           f"which no ray of the whitted integrator can meet: render this scene "
-                           f"with --integrator ptracer")
+        raise Refusal(f"{element('emitter', emitter)} emits in one direction from a surface, "
+                      f"which no ray of the whitted integrator can meet: render this scene "
+                      f"with {use_integrator('ptracer')}")
     return "delta" if mi.has_flag(flags, DELTA_LIGHT) else "sampled"
 
 

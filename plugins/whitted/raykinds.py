@@ -20,13 +20,17 @@ class RayKind(IntEnum):
 
     @property
     def key(self) -> str:
-        """The name in counters and files: 'camera', 'shadow', ..., 'passthrough'."""
+        """The kind's one name, everywhere: 'camera', 'shadow', 'reflected', 'refracted',
+        'passthrough' -- in counters (``ray_counts()``), files (CSV columns ``rays_<key>``, EXR
+        headers) and the statistics line alike. 'passthrough' is the name the user already
+        writes (``<bsdf type="passthrough">``) and the one the Effects record, the reference
+        tracer and every file use; a word without a hyphen, it is also an identifier."""
         return self.name.lower()
 
     @property
     def label(self) -> str:
-        """The name a reader sees: 'pass-through' for PASSTHROUGH."""
-        return "pass-through" if self is RayKind.PASSTHROUGH else self.key
+        """The name a reader sees: the same as `key` (one name for each kind)."""
+        return self.key
 
 
 RAY_KINDS = tuple(kind.key for kind in RayKind)  # ('camera', 'shadow', 'reflected', ...)

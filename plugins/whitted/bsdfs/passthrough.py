@@ -39,7 +39,10 @@ last (as Mitsuba's ``mask`` numbers them). ``eval_null_transmission`` is T, so `
 any integrator that walks its shadow rays through null surfaces sees the object as see-through
 and tinted; ``path`` and ``direct`` test shadow rays for any hit, so there it casts a full shadow
 (as ``mask`` does). ``transmittance`` is exposed to ``mi.traverse`` (e.g. ``transmittance.value``),
-and so is the nested BSDF's every parameter (``nested.*``).
+and so is the nested BSDF's every parameter (``nested.*``); ``params.update()`` checks
+``transmittance`` as the XML loader does (each channel in [0, 1]: a value refused raises
+`whitted.params.PluginParameterError`, and the surface keeps the value it had). In a spectral
+variant T is the spectrum Mitsuba's ``srgb`` upsamples it to, in a mono one its luminance.
 
 .. code-block:: xml
 
@@ -57,6 +60,8 @@ import mitsuba as mi
 from .. import params
 from .response import BRIEF, response_of, shadow_filter_of, stock_response
 
+ONE_MINUS_EPSILON = 0.99999994039535522  # the largest float32 below 1 (dr.one_minus_epsilon(Float32))
+
 
 def define():
     class Passthrough(mi.BSDF):
@@ -73,6 +78,7 @@ def define():
             self.nested = nested[0][1] if nested else mi.load_dict(
                 {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
             params.reject_unknown(props, "passthrough")
+            self._accepted = params.Accepted(self, (), (("transmittance", "value"),))
             self._read_lobes()
 
         def _read_lobes(self):
@@ -84,6 +90,9 @@ def define():
             self.m_flags = int(self.nested.flags()) | int(null)
 
         def parameters_changed(self, keys=[]):
+            named = params.who(self, "passthrough")
+            self._accepted.update(named, lambda: params.check_texture(
+                named, "transmittance", self.transmittance, unit=True))
             self._read_lobes()  # the nested BSDF's lobes may have changed
 
         # ---- What the scene inspection asks ----
@@ -128,8 +137,9 @@ def define():
             p_nested = 1.0 - p_null
             bs, weight = dr.zeros(mi.BSDFSample3f), mi.Spectrum(0.0)
             if nested_enabled:
+                # (a literal: dr.one_minus_epsilon() takes no Python float, scalar variants' Float)
                 rescaled = dr.clip((sample1 - p_null) / dr.maximum(p_nested, 1e-30), 0.0,
-                                   dr.one_minus_epsilon(mi.Float))
+                                   ONE_MINUS_EPSILON)
                 bs, weight = self.nested.sample(ctx, si, rescaled, sample2, active & (sample1 >= p_null))
                 weight = weight * (1.0 - transmittance) / dr.maximum(p_nested, 1e-30)
                 bs.pdf = bs.pdf * p_nested

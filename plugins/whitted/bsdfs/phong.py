@@ -25,7 +25,14 @@ Phong material with mirror reflectivity (:monosp:`phong`)
    - 0
 
 Every parameter is exposed to ``mi.traverse`` (``diffuse_reflectance`` through its texture, e.g.
-``diffuse_reflectance.value``); ``params.update()`` re-reads which lobes are present.
+``diffuse_reflectance.value``); ``params.update()`` checks each as the XML loader does (a value
+refused raises `whitted.params.PluginParameterError` and the material keeps the values it had)
+and re-reads which lobes are present.
+
+In every variant: the colours are RGB as written (what ``mi.traverse`` shows); a spectral
+variant renders the smooth spectrum Mitsuba's ``srgb`` texture upsamples each to, a mono one its
+luminance (`whitted.params.Upsampled`). There the energy scaling below takes the largest of
+kd + ks + reflectivity over the wavelengths a ray carries.
 
 **Under the** ``whitted`` **integrator** (the brief's model), the light leaving a hit point toward
 the viewer is::
@@ -101,6 +108,10 @@ def define():
                                                                 unit=True)))
             params.reject_unknown(props, "phong")
             self.m_components = [flag | sides for flag in lobe_flags]
+            self._specular_spectrum = params.Upsampled(self.specular)
+            self._reflectivity_spectrum = params.Upsampled(self.reflectivity)
+            self._accepted = params.Accepted(self, ("specular", "exponent", "reflectivity"),
+                                            (("diffuse", "value"),))
             self._read_lobes()
 
         def _read_lobes(self):
@@ -115,12 +126,28 @@ def define():
             self.m_flags = (flags or int(mi.BSDFFlags.DiffuseReflection)) | int(sides)
 
         def parameters_changed(self, keys=[]):
-            exponent = params.scalar_of(self.exponent)
-            if not exponent > 0:
-                params.fail("phong", "exponent", f"must be > 0, got {exponent:g}")
+            named = params.who(self, "phong")
+
+            def check():  # the constructor's rules
+                params.check_texture(named, "diffuse_reflectance", self.diffuse)
+                params.check_colour(named, "specular_reflectance", self.specular)
+                params.check_number(named, "exponent", self.exponent, minimum=0.0, exclusive=True)
+                params.check_colour(named, "reflectivity", self.reflectivity, unit=True)
+
+            self._accepted.update(named, check)
             for value in (self.specular, self.reflectivity, self.exponent):
                 params.opaque(value)
+            self._specular_spectrum.refresh(self.specular)
+            self._reflectivity_spectrum.refresh(self.reflectivity)
             self._read_lobes()
+
+        def ks(self, si):
+            """ks as the variant's spectrum at si's wavelengths."""
+            return self._specular_spectrum.of(self.specular, si)
+
+        def mirror(self, si):
+            """reflectivity as the variant's spectrum at si's wavelengths."""
+            return self._reflectivity_spectrum.of(self.reflectivity, si)
 
         # ---- What the scene inspection asks (plain Python, decided once per render) ----
         def whitted_effects(self, effects_of=None):
@@ -137,10 +164,10 @@ def define():
             response.shaded = mi.Bool(True)
             response.phong = mi.Bool(True)
             response.albedo = self.diffuse.eval(si, active)
-            response.ks = mi.Spectrum(self.specular)
+            response.ks = self.ks(si)
             response.exponent = mi.Float(self.exponent)
             if self.has_mirror:
-                response.reflect_weight = mi.Spectrum(self.reflectivity)
+                response.reflect_weight = self.mirror(si)
                 response.reflect_dir = si.to_world(mi.reflect(si.wi))  # mirror about the normal
             return response
 
@@ -179,22 +206,23 @@ def define():
             cos_o = mi.Frame3f.cos_theta(wo)
             valid = active & (cos_o > 0) & (mi.Frame3f.cos_theta(wi) > 0)
             kd = self.diffuse.eval(si, active)
-            value, pdf = mi.Color3f(0.0), mi.Float(0.0)
+            value, pdf = mi.UnpolarizedSpectrum(0.0), mi.Float(0.0)
             if self.has_diffuse and ctx.is_enabled(mi.BSDFFlags.DiffuseReflection, DIFFUSE):
                 value += kd * dr.inv_pi * cos_o
                 pdf += p_diffuse * dr.inv_pi * cos_o
             if self.has_glossy and ctx.is_enabled(mi.BSDFFlags.GlossyReflection, GLOSSY):
                 cos_alpha = dr.dot(wo, mi.Vector3f(-wi.x, -wi.y, wi.z))  # wo . mirror(wi)
                 lobe = dr.power(dr.maximum(cos_alpha, 0.0), self.exponent)
-                value += self.specular * ((self.exponent + 2.0) * dr.inv_two_pi) * lobe * cos_o
+                value += self.ks(si) * ((self.exponent + 2.0) * dr.inv_two_pi) * lobe * cos_o
                 pdf += p_glossy * self.glossy_pdf(cos_alpha)
-            value *= self.energy_scale(kd)
+            value *= self.energy_scale(si, kd)
             return dr.select(valid, value, 0.0), dr.select(valid, pdf, 0.0)
 
-        def energy_scale(self, kd):
-            """1, or less where kd + ks + reflectivity exceeds 1 in some channel: the factor that
-            keeps the physically based model's albedo at most 1 (the same for every channel)."""
-            return dr.rcp(dr.maximum(1.0, dr.max(kd + self.specular + self.reflectivity)))
+        def energy_scale(self, si, kd):
+            """1, or less where kd + ks + reflectivity exceeds 1 in some channel (wavelength): the
+            factor that keeps the physically based model's albedo at most 1 (the same for every
+            channel)."""
+            return dr.rcp(dr.maximum(1.0, dr.max(kd + self.ks(si) + self.mirror(si))))
 
         def sample(self, ctx, si, sample1, sample2, active=True):
             side, wi = self._upper(si)
@@ -218,7 +246,7 @@ def define():
             # ---- Its weight: the smooth lobes' mixture, or the mirror's ----
             value, pdf = self._smooth(ctx, si, wi, wo, probabilities, active)
             weight = dr.select(pdf > 0, value / dr.maximum(pdf, 1e-30), 0.0)
-            mirror_weight = (self.reflectivity * self.energy_scale(self.diffuse.eval(si, active))
+            mirror_weight = (self.mirror(si) * self.energy_scale(si, self.diffuse.eval(si, active))
                              / dr.maximum(p_mirror, 1e-30))
             valid = active & (mi.Frame3f.cos_theta(wi) > 0) & (p_diffuse + p_glossy + p_mirror > 0)
 

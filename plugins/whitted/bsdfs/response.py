@@ -88,6 +88,16 @@ class WhittedResponse:
                                exponent=mi.Float(1.0), reflect_weight=zero, reflect_dir=d,
                                refract_weight=zero, refract_dir=d, pass_weight=zero)
 
+    def as_spectra(self) -> WhittedResponse:
+        """This response with every colour a mi.Spectrum: the one type every BSDF's answer must
+        have in a virtual call (a spectral variant's arithmetic on a Spectrum and a float can
+        give a plain Array4f: mask's opacity). The same values; in rgb the same variables."""
+        spectrum = mi.Spectrum
+        return WhittedResponse(self.shaded, self.phong, spectrum(self.albedo), spectrum(self.ks),
+                               self.exponent, spectrum(self.reflect_weight), self.reflect_dir,
+                               spectrum(self.refract_weight), self.refract_dir,
+                               spectrum(self.pass_weight))
+
     def scaled(self, factor) -> WhittedResponse:
         """This response with every term and branch weighted by ``factor`` (a coverage)."""
         return WhittedResponse(self.shaded, self.phong, self.albedo * factor, self.ks * factor,
@@ -125,6 +135,10 @@ def transport_mode(units: str):
 
 def response_of(bsdf, si, active=True, units: str = BRIEF) -> WhittedResponse:
     """The Whitted response of any BSDF instance (ours or Mitsuba's) in ``units``."""
+    return _response_of(bsdf, si, active, units).as_spectra()
+
+
+def _response_of(bsdf, si, active, units):
     if units == BRIEF:
         if is_ours(bsdf):
             return bsdf.whitted_response(si, active)
@@ -274,10 +288,10 @@ def local_eval_of(bsdf, si, active, wo):
 def shadow_filter_of(bsdf, si, active=True, units: str = BRIEF):
     """The colour a "tinted" shadow ray keeps crossing this surface (0: it is opaque)."""
     if units == MITSUBA:
-        return bsdf.eval_null_transmission(si, active)
+        return mi.Spectrum(bsdf.eval_null_transmission(si, active))
     if is_ours(bsdf):
-        return bsdf.shadow_filter(si, active)
+        return mi.Spectrum(bsdf.shadow_filter(si, active))
     head_on = mi.SurfaceInteraction3f(si)
     head_on.wi = mi.Vector3f(0.0, 0.0, 1.0)  # normal incidence: F0, whatever the ray's angle
-    response = stock_response(bsdf, head_on, active, mi.TransportMode.Importance)
+    response = stock_response(bsdf, head_on, active, mi.TransportMode.Importance).as_spectra()
     return response.pass_weight + response.refract_weight

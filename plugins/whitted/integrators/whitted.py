@@ -110,8 +110,21 @@ Mitsuba 3.9's ``direct`` adds a delta light once per emitter sample).
 Before rendering, the integrator reads the scene into an `Effects` record and traces only the
 kernel sections that record names (delta lights, sampled lights, emitters hit, the environment,
 the Phong and the eval() local term, each kind of branch, tinted shadows). Participating media,
-polarised variants and emitters no ray can meet (``directionalarea``) are refused in one line.
-Rays are counted by kind (camera, shadow, reflected, refracted, pass-through): `ray_counts`.
+polarised variants and emitters no ray can meet (``directionalarea``) are refused in one line
+(`whitted.effects.Refusal`, a RuntimeError, its way out in the caller's words). From Python,
+``integrator.prepare(scene)`` (which every render calls) raises it as it is; inside
+``mi.render`` a JIT variant's Dr.Jit raises its own RuntimeError ("drjit.custom(...): error
+while performing a custom differentiable operation") with the refusal as its ``__cause__``,
+whatever the integrator raises; a scalar variant's ``mi.render`` raises the refusal itself.
+
+**Variants**: every one Mitsuba ships but the polarised ones. In a spectral variant each camera
+ray carries the wavelengths Mitsuba's SamplingIntegrator samples for it and the film develops
+RGB; ``ambient`` and ``background`` are light, upsampled as Mitsuba's ``d65`` does an emitter's
+<rgb> (grey light develops to grey), and our materials' colours are upsampled as Mitsuba's
+``srgb`` texture does an <rgb> reflectance. A mono variant renders luminance. (Unjittered
+samplers give every pixel the same wavelengths: below 64 spp the colours shift, and `prepare`
+warns once.)
+Rays are counted by kind (camera, shadow, reflected, refracted, passthrough): `ray_counts`.
 Secondary rays start off the surface by 8.9e-5 * (max|p| + 1e-3 * the scene's extent) along the
 normal: in proportion to the scene, so that its size does not change the image.
 
@@ -143,6 +156,7 @@ a bound on its iterations, and with one it generates invalid LLVM code for this 
 """
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import drjit as dr
@@ -161,6 +175,7 @@ RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 
 SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
 OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
 VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
+FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
 
 
 # ---- Masks and counters that read the same in the scalar and the JIT variants -------------------
@@ -184,9 +199,10 @@ def full_width(value, width: int):
     width 1 (a literal, a ray's time) breaks the loop's derivatives (Dr.Jit 1.5)."""
     if not is_jit():
         return value
-    if isinstance(value, mi.Ray3f):
+    if isinstance(value, mi.Ray3f):  # (wavelengths: none in the rgb and mono variants)
+        wavelengths = full_width(value.wavelengths, width) if mi.is_spectral else value.wavelengths
         return mi.Ray3f(full_width(value.o, width), full_width(value.d, width),
-                        full_width(value.maxt, width), full_width(value.time, width), value.wavelengths)
+                        full_width(value.maxt, width), full_width(value.time, width), wavelengths)
     zeros = dr.zeros(type(value), width)
     return value | zeros if type(value) is mi.Bool else value + zeros
 
@@ -342,6 +358,9 @@ def define():
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
             self.specialize = params.boolean(props, "whitted", "specialize", True)
             params.reject_unknown(props, "whitted")
+            # the ambient and background light as the variant's spectra (rgb: the colours)
+            self._ambient = params.Upsampled(self.ambient, illuminant=True)
+            self._background = params.Upsampled(self.background, illuminant=True)
             self.effects = None
             self._counts = None
             self.offset_floor = 0.0
@@ -362,7 +381,31 @@ def define():
             self.delta_lights, self.sampled_lights = table(self.delta_indices), table(self.sampled_indices)
             self.light_choice = mi.DiscreteDistribution(
                 [scene.emitters()[i].sampling_weight() for i in self.sampled_indices]) if self.sampled_indices else None
+            self.warn_of_fixed_wavelengths(scene)
             return self.effects
+
+        def warn_of_fixed_wavelengths(self, scene):
+            """Say once that a spectral render with an unjittered sampler shifts its colours.
+
+            Mitsuba's SamplingIntegrator takes each camera ray's wavelengths from the sampler's
+            next 1D sample; unjittered (stratified, multijitter, orthogonal with jitter false:
+            the brief's scenes), that sample is the same spp values in every pixel, so every
+            pixel sees the same few wavelengths and the whole image takes their colour cast
+            (measured: stage 1's grey 0.6 floor renders (0.52, 0.58, 0.95) at 4 spp; brief.xml is
+            CIEDE2000 7.5 from its rgb render at 4 spp, 1.2 at 16, 0.6 at 64 -- as with jitter on,
+            the difference of spectral rendering itself: no warning from 64 spp on)."""
+            sensor = scene.sensors()[0] if scene.sensors() else None
+            if not mi.is_spectral or sensor is None or getattr(self, "_warned_of", None) == id(scene):
+                return
+            sampler = sensor.sampler()
+            if "jitter = 0" in " ".join(str(sampler).split()) and sampler.sample_count() < FEW_WAVELENGTHS:
+                self._warned_of = id(scene)  # (not the scene: it holds this integrator)
+                warnings.warn(
+                    f"a spectral render with the {sampler.class_name()}'s jitter off gives every "
+                    f"pixel the same {sampler.sample_count()} wavelength samples: its colours come "
+                    f"out shifted (CIEDE2000 7.5 at 4 spp on brief.xml); give the sampler "
+                    f"<boolean name=\"jitter\" value=\"true\"/>, or 64 spp or more",
+                    RuntimeWarning, stacklevel=2)
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
             self.prepare(scene)
@@ -535,7 +578,7 @@ def define():
             """(radiance of the local term at si, shadow rays cast)."""
             fx = self.effects
             width = dr.width(active) if is_jit() else 1
-            ambient = mi.Spectrum(self.ambient) * response.albedo if any(self.ambient) else \
+            ambient = self._ambient.of(self.ambient, si) * response.albedo if any(self.ambient) else \
                 full_width(mi.Spectrum(0.0), width)  # no ambient (Mitsuba's units): no albedo asked
             total = LightSum(index=full_width(mi.UInt32(0), width), radiance=ambient,
                              cast=full_width(mi.UInt32(0), width))
@@ -567,7 +610,7 @@ def define():
 
                 # ---- Rays that leave the scene ----
                 walk.radiance += dr.select(walk.active & negate(hit),
-                                           walk.throughput * mi.Spectrum(self.background), 0.0)
+                                           walk.throughput * self._background.of(self.background, si), 0.0)
 
                 # ---- Emitters seen: an emitting shape hit, or the environment where it left ----
                 if sees_emitters:
@@ -635,7 +678,9 @@ def define():
                 walk.active = going_on
                 return (walk, sampler) if uses_sampler else (walk,)
 
-            width = dr.width(ray.d.x) if is_jit() else 1
+            # The lanes: the widest of the ray's fields and the mask (an orthographic camera's
+            # rays share one direction, a width-1 ray.d; a pinhole's share one origin)
+            width = max(dr.width(ray), dr.width(active)) if is_jit() else 1
             slots = (fx.branches - 1) * (self.max_depth - 1) if fx.branches > 1 else 0
             cone = None
             if measuring:  # a pinhole's cone: width 0, the angle to the next pixel's ray

@@ -39,7 +39,11 @@ With "trunc" the cells touching 0 are twice as wide (int() maps (-1, 1) to 0), a
 picture; "floor" gives equal cells everywhere. Cell indices are exact for |A|, |B| < 2^23.
 
 ``color0``, ``color1`` (differentiable) and ``scale`` (differentiable, discontinuous: it moves
-the cell edges) are exposed to ``mi.traverse``; the axes and the rounding are fixed at load.
+the cell edges) are exposed to ``mi.traverse``, and ``params.update()`` checks them as the XML
+loader does (colours finite and not negative, scale > 0: a value refused raises
+`whitted.params.PluginParameterError` and the texture keeps the values it had); the axes and
+the rounding are fixed at load. In a spectral variant each colour is the spectrum Mitsuba's
+``srgb`` upsamples it to, in a mono one its luminance (``eval_3`` gives the RGB in any variant).
 
 .. code-block:: xml
 
@@ -69,6 +73,8 @@ def define():
                                                               minimum=0.0, exclusive=True)))
             self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
             params.reject_unknown(props, "checker3d")
+            self._spectra = (params.Upsampled(self.color0), params.Upsampled(self.color1))
+            self._accepted = params.Accepted(self, ("color0", "color1", "scale"))
 
         def odd(self, p):
             """True where the cell index sum at world points p is odd (colour1)."""
@@ -78,6 +84,10 @@ def define():
             return dr.abs(index - 2.0 * dr.floor(0.5 * index)) > 0.5
 
         def eval(self, si, active=True):
+            first, second = self._spectra
+            return dr.select(self.odd(si.p), second.of(self.color1, si), first.of(self.color0, si))
+
+        def eval_3(self, si, active=True):
             return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
 
         def footprint_rate(self, si, footprint):
@@ -85,9 +95,12 @@ def define():
             return footprint / self.scale
 
         def eval_1(self, si, active=True):
-            return dr.mean(self.eval(si, active))
+            # the mean of the RGB (the same number in the rgb and spectral variants), mono's luminance
+            return dr.mean(self.eval(si, active) if mi.is_monochromatic or mi.is_rgb else self.eval_3(si, active))
 
         def mean(self):
+            if mi.is_monochromatic:
+                return 0.5 * params.scalar_of(mi.luminance(self.color0 + self.color1))
             return 0.5 * params.scalar_of(dr.mean(self.color0 + self.color1))
 
         def is_spatially_varying(self):
@@ -99,10 +112,18 @@ def define():
             callback.put("scale", self.scale, mi.ParamFlags.Differentiable | mi.ParamFlags.Discontinuous)
 
         def parameters_changed(self, keys=[]):
-            if not params.scalar_of(self.scale) > 0:
-                params.fail("checker3d", "scale", f"must be > 0, got {params.scalar_of(self.scale):g}")
+            named = params.who(self, "checker3d")
+
+            def check():  # the constructor's rules
+                params.check_colour(named, "color0", self.color0)
+                params.check_colour(named, "color1", self.color1)
+                params.check_number(named, "scale", self.scale, minimum=0.0, exclusive=True)
+
+            self._accepted.update(named, check)
             for value in (self.color0, self.color1, self.scale):
                 params.opaque(value)
+            for spectrum, value in zip(self._spectra, (self.color0, self.color1)):
+                spectrum.refresh(value)
 
         def to_string(self):
             return (f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "

@@ -39,6 +39,9 @@ shape can carry it; it is meant for planes.
 
 ``min`` and ``max`` (as Point2f (a, b), differentiable) and the image (``image.data``, the
 bitmap's own parameters) are exposed to ``mi.traverse``; the axes are fixed at load.
+``params.update()`` checks them as the XML loader does (min and max finite and apart in both
+coordinates, every texel finite: a value refused raises `whitted.params.PluginParameterError`
+and the texture keeps the values it had). Any variant: the bitmap upsamples its own texels.
 
 .. code-block:: xml
 
@@ -49,6 +52,8 @@ bitmap's own parameters) are exposed to ``mi.traverse``; the axes are fixed at l
         <string name="filename" value="textures/floor.png"/>
     </texture>
 """
+
+import math
 
 import drjit as dr
 import mitsuba as mi
@@ -71,12 +76,16 @@ def define():
             self.image = params.image(props, "planar")
             self._check_range()
             params.reject_unknown(props, "planar")
+            self._accepted = params.Accepted(self, ("min", "max"), (("image", "data"),))
 
-        def _check_range(self):
+        def _check_range(self, named="planar"):
             lo, hi = self.corners()
+            for name, corner in (("min", lo), ("max", hi)):
+                if not all(math.isfinite(v) for v in corner):
+                    params.fail(named, name, f"must be finite, got ({corner[0]}, {corner[1]})")
             if not (hi[0] != lo[0] and hi[1] != lo[1]):
-                params.fail("planar", "max", "must differ from 'min' in both coordinates "
-                                             f"(min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))")
+                params.fail(named, "max", "must differ from 'min' in both coordinates "
+                                          f"(min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))")
             width, height = footprint.resolution(self.image)
             self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
 
@@ -104,7 +113,14 @@ def define():
             callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
         def parameters_changed(self, keys=[]):
-            self._check_range()
+            named = params.who(self, "planar")
+
+            def check():
+                self._check_range(named)
+                params.check_image(named, "image", self.image)
+
+            self._accepted.update(named, check)
+            self._check_range(named)  # the texels per unit of the values kept
             for value in (self.min, self.max):
                 params.opaque(value)
 

@@ -27,7 +27,9 @@ asin of that is NaN. The image is looked up at Mitsuba uv = (s, 1 - t), so the t
 at the sphere's +y pole. The mapping ignores n.z: the front and back hemispheres (along z) show
 the same image, mirrored -- that is the brief's formula, not an error here.
 
-The image's parameters (``image.data``, ``image.to_uv``) are exposed to ``mi.traverse``.
+The image's parameters (``image.data``, ``image.to_uv``) are exposed to ``mi.traverse``;
+``params.update()`` refuses texels that are not finite (`whitted.params.PluginParameterError`).
+Any variant: the bitmap upsamples its own texels.
 
 .. code-block:: xml
 
@@ -58,6 +60,7 @@ def define():
             self.image = params.image(props, "spheremap", wrap_mode="clamp")
             self.texels = footprint.resolution(self.image)
             params.reject_unknown(props, "spheremap")
+            self._accepted = params.Accepted(self, (), (("image", "data"),))
 
         @staticmethod
         def uv(n):
@@ -85,6 +88,8 @@ def define():
             callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
         def parameters_changed(self, keys=[]):
+            named = params.who(self, "spheremap")
+            self._accepted.update(named, lambda: params.check_image(named, "image", self.image))
             self.texels = footprint.resolution(self.image)
 
         def to_string(self):
