@@ -69,6 +69,35 @@ def save_failure(name: str, **images) -> Path:
     return FAILURES
 
 
+LARGEST_KERNEL = """
+import json, sys
+import drjit as dr, mitsuba as mi, whitted
+whitted.register("llvm_ad_rgb")
+from whitted.loading import load_scene
+overrides = json.loads(sys.argv[1])
+for path in sys.argv[2:]:
+    scene = load_scene(path, overrides)
+    dr.set_flag(dr.JitFlag.KernelHistory, True)
+    dr.kernel_history()
+    mi.render(scene)
+    print(max(k["operation_count"] for k in dr.kernel_history() if str(k["type"]).endswith("JIT")))
+"""
+
+
+def largest_kernels(*paths, **overrides) -> list[int]:
+    """The IR operations of each scene's largest render kernel (llvm_ad_rgb), in a fresh process:
+    Dr.Jit traces every live BSDF of a process into each virtual call, so in the test process
+    the BSDFs that other tests keep alive would count too."""
+    import json
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", LARGEST_KERNEL, json.dumps(overrides), *map(str, paths)],
+                            capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    return [int(line) for line in result.stdout.split()]
+
+
 @pytest.fixture
 def llvm():
     """Plugins registered for llvm_ad_rgb, the variant most tests use."""

@@ -148,7 +148,7 @@ OPTION_CASES = [
     ("spp_and_aa", ["--spp", "4", "--aa", "2"], ["--spp or --aa"]),
     ("max_depth_option_zero", ["--max-depth", "0"], ["--max-depth", "at least 1"]),
     ("unknown_variant", ["--variant", "llvm_ad_rgbz"], ["unknown Mitsuba variant", "llvm_ad_rgbz"]),
-    ("spectral_variant", ["--variant", "scalar_spectral"], ["RGB only"]),
+    ("polarised_variant", ["--variant", "scalar_spectral_polarized"], ["polarised", "--variant scalar_spectral"]),
     ("integrator_unknown", ["--integrator", "bogus"], ["--integrator", "no integrator called 'bogus'"]),
     ("integrator_not_an_integrator", ["--integrator", "diffuse"], ["--integrator", "not an integrator"]),
     ("integrator_malformed", ["--integrator", "path:max_depth"], ["--integrator", "key=value"]),
@@ -158,6 +158,16 @@ OPTION_CASES = [
      ["--integrator", "mitsuba engine"]),
     ("define_malformed", ["-D", "spp"], ["-D", "NAME=VALUE"]),
     ("threads_zero", ["-t", "0"], ["-t 0", "at least 1"]),
+    ("threads_absurd", ["-t", "100000"], ["-t 100000", "at most 1024 threads"]),
+    ("aa_absurd", ["--aa", "1000"], ["--aa 1000", "1000000 rays per pixel", "more than"]),
+    ("define_contradicts_size", ["-D", "width=64", "--size", "32x32"], ["-D width=64", "--size 32x32", "give one"]),
+    ("define_contradicts_spp", ["-D", "spp=4", "--spp", "16"], ["-D spp=4", "--spp 16"]),
+    ("define_contradicts_aa", ["-D", "spp=4", "--aa", "3"], ["-D spp=4", "--aa 3"]),
+    ("define_not_a_number", ["-D", "spp=abc"], ["sample_count", "not a number", "-D spp=abc"]),
+    ("define_given_twice", ["-D", "spp=4", "-D", "spp=9"], ["-D spp=4", "-D spp=9", "once"]),
+    ("physical_light_alone", ["--physical-light"], ["--physical-light", "--integrator"]),
+    ("option_not_an_integer", ["--spp", "many"], ["render:", "--spp", "invalid int value: 'many'"]),
+    ("option_unknown", ["--glow", "3"], ["unrecognized arguments: --glow 3"]),
 ]
 
 
@@ -288,3 +298,43 @@ def test_bad_scene_for_the_reference_is_one_line_and_exit_2(case, tmp_path):
                               "-o", str(tmp_path / "out.exr"), cwd=tmp_path)
     assert_clean_error(result, seconds, words + ["scene.xml"])
     assert not (tmp_path / "out.exr").exists()
+
+
+FULL_DISK = """
+import OpenEXR
+def full(self, *args, **kwargs):
+    raise RuntimeError(f'Failed to write pixel data to image file "{args[0]}". No space left on device.')
+OpenEXR.File.write = full
+"""
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_file(tmp_path):
+    """What OpenEXR raises when the disk is full (as measured on a 64 kB tmpfs) is one line, exit 2,
+    and neither file, not even the PNG whose encoder succeeded. The line names the file as the
+    user named it, not its temporary."""
+    (tmp_path / "site").mkdir()
+    (tmp_path / "site" / "sitecustomize.py").write_text(FULL_DISK)
+    before = prepared_folder(tmp_path)
+    env = {"PYTHONPATH": f"{tmp_path / 'site'}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    result, seconds = run_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "--size", "16x16",
+                              "-o", str(tmp_path / "keep.exr"), cwd=tmp_path, env=env)
+    assert_clean_error(result, seconds, ["keep.exr", "cannot write the output", "No space left on device"])
+    assert "/." not in result.stderr  # no temporary's name
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
+
+
+def test_a_really_full_disk_is_one_line_and_leaves_no_file(tmp_path):
+    """The same on a 64 kB tmpfs, where the machine lets us mount one (root); skipped elsewhere."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(disk)],
+                             capture_output=True, text=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.strip()}")
+    try:
+        result, seconds = run_cli("render", str(SCENES / "brief.xml"), "--size", "256x256",
+                                  "-o", str(disk / "x.exr"), cwd=tmp_path)
+        assert_clean_error(result, seconds, ["x.exr", "No space left on device"])
+        assert not list(disk.iterdir())
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)

@@ -324,3 +324,197 @@ def test_ctrl_c_inside_a_drjit_loop_is_an_interruption_not_a_failure(llvm, monke
     monkeypatch.setattr(render, "render_in_strips", interrupted)
     with pytest.raises(KeyboardInterrupt):
         render.render_file(SCENES / "brief.xml", size="8x8")
+
+
+# ---- AOVs: every channel to the EXR, RGB to the PNG ------------------------------------------------
+
+def exr_channel_names(path) -> set[str]:
+    import OpenEXR
+
+    with OpenEXR.File(str(path), separate_channels=True) as exr:
+        return set(exr.channels())
+
+
+def exr_channel(path, name) -> np.ndarray:
+    import OpenEXR
+
+    with OpenEXR.File(str(path), separate_channels=True) as exr:
+        return np.asarray(exr.channels()[name].pixels, dtype=np.float64)
+
+
+def test_an_aov_render_writes_every_aov_channel_and_no_png_where_there_is_no_rgb(tmp_path):
+    """Before: write_png failed ("Cannot handle this data type"), and a comma could not be given.
+    The depth AOV is a distance, the normals have length 1 where the pixel's one ray hits."""
+    (tmp_path / "x.png").write_bytes(b"an older png of another image")
+    result = whitted("render", SCENES / "brief.xml", "--size", "12x12", "--spp", "1",
+                     "--integrator", "aov:aovs=dd.y:depth,nn:sh_normal", "-o", tmp_path / "x.exr", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert exr_channel_names(tmp_path / "x.exr") == {"dd.y.T", "nn.X", "nn.Y", "nn.Z"}
+    assert not (tmp_path / "x.png").exists()  # the old one belonged to another image
+    depth = exr_channel(tmp_path / "x.exr", "dd.y.T")
+    assert np.isfinite(depth).all() and depth.max() > 1
+    normal = np.stack([exr_channel(tmp_path / "x.exr", f"nn.{c}") for c in "XYZ"], axis=-1)
+    length = np.linalg.norm(normal, axis=-1)[depth > 0]
+    assert len(length) > 50 and np.allclose(length, 1.0, atol=1e-5)  # float32 normals
+
+
+def test_an_aov_integrator_with_a_nested_one_writes_rgb_to_the_png_and_every_channel_to_the_exr(tmp_path):
+    scene = tmp_path / "aov.xml"
+    brief = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
+    start = brief.index("<integrator")
+    end = brief.index("</integrator>") + len("</integrator>")
+    scene.write_text(brief[:start] + '<integrator type="aov"><string name="aovs" value="dd.y:depth,nn:sh_normal"/>'
+                     '<integrator type="direct" name="colour"/></integrator>' + brief[end:])
+    result = whitted("render", scene, "--size", "12x12", "-o", tmp_path / "a.exr", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert exr_channel_names(tmp_path / "a.exr") == {"R", "G", "B", "dd.y.T", "nn.X", "nn.Y", "nn.Z"}
+    from whitted.images import read_exr
+
+    rgb = read_exr(tmp_path / "a.exr")
+    png = read_png(tmp_path / "a.png").astype(int)
+    from whitted.images import to_png_bytes
+
+    assert np.abs(png - to_png_bytes(rgb).astype(int)).max() <= 1  # the PNG is the EXR's RGB
+
+
+def read_png(path):
+    from whitted.images import read_png as read
+
+    return read(path)
+
+
+# ---- The brief's light under a stock integrator ----------------------------------------------------
+
+def test_a_stock_integrator_on_the_briefs_point_light_says_why_it_is_dark(tmp_path):
+    from whitted.images import read_exr
+
+    result = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
+                     "-o", tmp_path / "p.exr", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    warning = result.stderr.strip().splitlines()
+    assert len(warning) == 1 and warning[0].startswith("whitted: warning: ")
+    assert "brief's units" in warning[0] and "--physical-light" in warning[0]
+    assert read_exr(tmp_path / "p.exr").mean() < 1e-3  # near black, as the warning says
+
+
+def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(tmp_path):
+    """The point light times pi d0^2: path's image of the brief is then as bright as whitted's
+    where the camera looks, within a factor 1.5 on the mean (path adds indirect light, whitted an
+    ambient term; measured 0.90 at 16x16). The EXR says the factor."""
+    from whitted.images import read_exr, read_exr_header
+
+    brief = whitted("render", SCENES / "brief.xml", "--size", "16x16", "-o", tmp_path / "w.exr", cwd=tmp_path)
+    path = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
+                   "--physical-light", "-o", tmp_path / "p.exr", cwd=tmp_path)
+    assert brief.returncode == path.returncode == 0, brief.stderr + path.stderr
+    assert path.stderr == ""
+    ratio = read_exr(tmp_path / "p.exr").mean() / read_exr(tmp_path / "w.exr").mean()
+    assert 1 / 1.5 < ratio < 1.5, ratio
+    assert "pi d0^2" in read_exr_header(tmp_path / "p.exr")["whitted:light_scale"]
+
+
+def test_physical_light_is_refused_where_there_is_no_brief_light_to_scale(tmp_path):
+    no_integrator = whitted("render", STAGE, "--size", "8x8", "--physical-light", "-o", tmp_path / "a.exr",
+                            cwd=tmp_path)
+    assert no_integrator.returncode == 2 and "--integrator" in no_integrator.stderr
+    mitsuba_units = whitted("render", SCENES / "mitsuba" / "cornell_box.xml", "--size", "8x8", "--integrator",
+                            "path", "--physical-light", "-o", tmp_path / "b.exr", cwd=tmp_path)
+    assert mitsuba_units.returncode == 2 and "none to scale" in mitsuba_units.stderr
+    assert not list(tmp_path.iterdir())
+
+
+# ---- Options against -D ----------------------------------------------------------------------------
+
+def test_a_define_and_an_option_that_agree_render(tmp_path):
+    result = whitted("render", STAGE, "-D", "width=12", "--size", "12x6", "-o", tmp_path / "a.exr", cwd=tmp_path)
+    assert last_line(result).startswith("12x6, 1 spp")
+
+
+def test_the_help_says_that_a_define_may_not_contradict_an_option(tmp_path):
+    result = whitted("render", "--help", cwd=tmp_path)
+    assert result.returncode == 0 and result.stderr == ""
+    text = " ".join(result.stdout.split())
+    assert "may not contradict --size, --spp, --aa or --max-depth" in text
+
+
+# ---- argparse's errors, in one line ----------------------------------------------------------------
+
+@pytest.mark.parametrize("args, words", [
+    (["render"], ["render:", "SCENE"]),
+    (["render", "x.xml", "--spp", "many"], ["--spp", "invalid int value: 'many'"]),
+    (["rendr", "x.xml"], ["invalid choice: 'rendr'"]),
+    ([], ["required: command"]),
+])
+def test_a_mistake_in_the_options_is_one_line_and_exit_2(args, words, tmp_path):
+    result = whitted(*args, cwd=tmp_path)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("whitted: error: "), result.stderr
+    assert all(word in lines[0] for word in words), lines[0]
+    assert result.stdout == ""
+
+
+def test_help_is_still_the_full_usage(tmp_path):
+    result = whitted("--help", cwd=tmp_path)
+    assert result.returncode == 0 and result.stdout.startswith("usage: whitted")
+    assert "render" in result.stdout and "effects" in result.stdout
+
+
+# ---- effects ---------------------------------------------------------------------------------------
+
+def test_effects_takes_several_scenes_and_says_the_supersampling(tmp_path):
+    result = whitted("effects", SCENES / "brief.xml", STAGE, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    brief, stage = result.stdout.strip().splitlines()
+    assert brief.startswith(f"{SCENES / 'brief.xml'}: ") and "supersampling on, 4 samples per pixel" in brief
+    assert stage.startswith(f"{STAGE}: ") and "supersampling off, 1 sample per pixel" in stage
+
+
+def test_effects_takes_defines(tmp_path):
+    result = whitted("effects", SCENES / "brief.xml", "-D", "spp=1", "--json", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    import json
+
+    record = json.loads(result.stdout)
+    assert record["supersampling"] is False and record["reflection"] is True
+
+
+def test_effects_of_a_stock_integrator_scene_says_what_whitted_would_simulate(tmp_path):
+    scene = tmp_path / "path.xml"
+    stage = STAGE.read_text()
+    start, end = stage.index("<integrator"), stage.index("</integrator>") + len("</integrator>")
+    scene.write_text(stage[:start] + '<integrator type="path"/>' + stage[end:])
+    result = whitted("effects", scene, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    line = result.stdout.strip()
+    assert "shadows" in line and "the scene's integrator is path" in line
+    assert "--integrator whitted:units=mitsuba" in line
+
+
+def test_a_mistake_in_the_last_of_several_scenes_is_found_before_any_render(tmp_path):
+    """A command's files are all or nothing: the bad last scene is refused before the first is
+    rendered (no statistics line, no file)."""
+    bad = tmp_path / "bad.xml"
+    bad.write_text(STAGE.read_text().replace('value="$spp"', 'value="$spp_count"'))
+    out = tmp_path / "renders"
+    out.mkdir()
+    result = whitted("render", STAGE, bad, "--size", "8x8", "-o", out, cwd=tmp_path)
+    assert result.returncode == 2 and "bad.xml" in result.stderr and "spp_count" in result.stderr
+    assert result.stdout == "" and not list(out.iterdir())
+
+
+def test_a_stage_script_renders_its_stage_as_whitted_render_does(tmp_path):
+    """scripts/stage_NN_name.py: the stage's own description, then whitted render's lines and
+    files; a mistake is one line and exit 2, as with the command."""
+    script = ROOT / "scripts" / "stage_04_shadows.py"
+    result = subprocess.run([sys.executable, str(script), "--size", "8x8", "--out", str(tmp_path)],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    first, *rest = result.stdout.splitlines()
+    assert first == "04_shadows: hard shadows: a shadow ray toward the light from every hit"
+    assert (tmp_path / "04_shadows.exr").is_file() and (tmp_path / "04_shadows.png").is_file()
+    assert rest[-1].startswith("8x8, 1 spp")
+    wrong = subprocess.run([sys.executable, str(script), "--size", "0x8", "--out", str(tmp_path / "x")],
+                           capture_output=True, text=True, cwd=tmp_path)
+    assert wrong.returncode == 2 and len(wrong.stderr.strip().splitlines()) == 1, wrong.stderr
+    assert wrong.stderr.startswith("whitted: error: --size '0x8'") and not (tmp_path / "x").exists()

@@ -262,3 +262,21 @@ def test_the_command_in_a_fresh_process(tmp_path):
                            capture_output=True, text=True, env=env, timeout=120)
     assert equal.returncode == 0, equal.stderr
     assert equal.stderr == ""
+
+
+@pytest.mark.parametrize("cut", [0.05, 0.5, 0.9], ids=["header", "half", "last_block"])
+def test_a_truncated_exr_is_one_line_and_no_noise_from_openexr(cut, tmp_path):
+    """OpenEXR reports a damaged file on stderr (a line per block) and stdout ("Warning: ...")
+    before it raises: the command says it in one line on stderr, stdout stays empty, exit 2."""
+    rng = np.random.default_rng(5)
+    a = exr(tmp_path, "a.exr", rng.random((64, 64, 3)))
+    data = a.read_bytes()
+    cut_file = tmp_path / "cut.exr"
+    cut_file.write_bytes(data[:int(len(data) * cut)])
+    code = "import sys\nfrom whitted.cli import main\nsys.exit(main(sys.argv[1:]))\n"
+    result = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(cut_file)], capture_output=True,
+                            text=True, env=dict(os.environ, PYTHONPATH=str(PLUGINS)), timeout=120)
+    assert result.returncode == 2
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"whitted: error: {cut_file}: not a readable EXR file")

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import SCENES, render, save_failure, scene_xml, write_scene
+from conftest import SCENES, render, save_failure, scene_xml, write_scene, largest_kernels
 
 
 # ---- Glass: the Fresnel split and total internal reflection ----
@@ -212,7 +212,6 @@ def test_clear_glass_casts_a_faint_shadow(tmp_path, llvm):
 
 
 def test_scene_without_glass_or_passthrough_compiles_no_such_code(tmp_path, llvm):
-    from test_whitted import _largest_kernel
     from whitted.loading import load_scene
 
     mirror = (SCENES / "stages" / "07_mirror_sphere.xml").read_text()
@@ -222,9 +221,9 @@ def test_scene_without_glass_or_passthrough_compiles_no_such_code(tmp_path, llvm
     effects = scene.integrator().prepare(scene)
     assert not (effects.refraction or effects.passthrough or effects.tinted_shadows)
     # Asking for tinted shadows changes nothing when nothing can tint them: the same kernel.
-    with_tinted_mode = _largest_kernel(path, width=8, height=8)
-    as_is = _largest_kernel(SCENES / "stages" / "07_mirror_sphere.xml", width=8, height=8)
-    with_glass = _largest_kernel(SCENES / "stages" / "08_refraction.xml", width=8, height=8)
+    with_tinted_mode, as_is, with_glass = largest_kernels(
+        path, SCENES / "stages" / "07_mirror_sphere.xml", SCENES / "stages" / "08_refraction.xml",
+        width=8, height=8)
     assert with_tinted_mode == as_is < with_glass
 
 

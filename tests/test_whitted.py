@@ -15,7 +15,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, render, save_failure, scene_xml, write_scene
+from conftest import ROOT, SCENES, render, save_failure, scene_xml, write_scene, largest_kernels
 
 TAN_HALF_FOV = math.tan(math.radians(40.0) / 2)
 
@@ -196,23 +196,6 @@ def test_scalar_and_llvm_variants_agree(stage, llvm):
                     f"({magnified:.1%} of pixels over 1e-4); images in {folder}")
 
 
-def _largest_kernel(scene_path, **overrides) -> int:
-    import drjit as dr
-    import mitsuba as mi
-
-    from whitted.loading import load_scene
-
-    scene = load_scene(scene_path, overrides)
-    dr.set_flag(dr.JitFlag.KernelHistory, True)
-    dr.kernel_history()
-    try:
-        mi.render(scene)
-        kernels = [k for k in dr.kernel_history() if str(k["type"]).endswith("JIT")]
-    finally:
-        dr.set_flag(dr.JitFlag.KernelHistory, False)
-    return max(k["operation_count"] for k in kernels)
-
-
 def test_effects_name_only_what_the_stage_has(llvm):
     from whitted.loading import load_scene
 
@@ -225,8 +208,8 @@ def test_effects_name_only_what_the_stage_has(llvm):
     assert mirror.shadows and mirror.reflection and mirror.textures
     assert not mirror.refraction and not mirror.passthrough and not mirror.tinted_shadows
     # A scene without mirrors or shadows compiles a smaller kernel.
-    small = _largest_kernel(SCENES / "stages" / "02_diffuse.xml", width=8, height=8)
-    large = _largest_kernel(SCENES / "stages" / "07_mirror_sphere.xml", width=8, height=8)
+    small, large = largest_kernels(SCENES / "stages" / "02_diffuse.xml",
+                                   SCENES / "stages" / "07_mirror_sphere.xml", width=8, height=8)
     assert small < 0.6 * large, (small, large)
 
 

@@ -4,52 +4,94 @@
                          [--spp N | --aa N] [--adaptive T [--recurse T2 | --corners D]
                          [--footprints]] [--max-depth D]
                          [-t THREADS] [--variant V] [--engine mitsuba|reference]
-                         [--integrator NAME[:key=value,...]]
+                         [--integrator NAME[:key=value,...]] [--physical-light]
     whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
-    whitted effects SCENE [--json] [--variant V]
+    whitted effects SCENE [SCENE ...] [-D NAME=VALUE ...] [--json] [--variant V]
     whitted compare A.exr B.exr [--json] [--map OUT.png] [--max-flip X] [--max-de X]
     whitted study SCENE [--size WxH] [--out DIR] [--repeat K] [--variant V] [--physical-spp N]
     whitted --version
 
-``render`` writes OUT.exr (linear float32, with what made it as header attributes) and OUT.png
-(sRGB 8-bit) beside it (default out/<scene name>.exr), each written whole before it is renamed
-into place, and prints one statistics line per scene. As with Mitsuba's own ``mitsuba`` command,
-``-D name=value`` sets any ``<default>`` of the scene and ``-t`` the number of threads.
-``stages`` renders every feature stage and writes a titled contact sheet, out/stages.png.
-``effects`` prints what the whitted integrator will simulate for the scene.
-``compare`` prints the error metrics between two renders (`whitted.compare`).
-``study`` sweeps the accuracy knobs and writes what each costs and buys (`whitted.study`).
+``render`` writes OUT.exr (linear float32, every channel the film has, with what made it as
+header attributes) and OUT.png (sRGB 8-bit, of the RGB channels) beside it (default
+out/<scene name>.exr) and prints one statistics line per scene. As with Mitsuba's own
+``mitsuba`` command, ``-D name=value`` sets any ``<default>`` of the scene and ``-t`` the number
+of threads. ``stages`` renders every feature stage and writes a titled contact sheet,
+out/stages.png. ``effects`` prints what the whitted integrator will simulate for each scene.
+``compare`` prints the error metrics between two renders (`whitted.compare`). ``study`` sweeps
+the accuracy knobs and writes what each costs and buys (`whitted.study`).
 
-A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2;
-Ctrl-C is exit status 130. Neither leaves a partial output file.
+A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2,
+argparse's own included. A command's files are all or nothing (`whitted.files`): each is written
+whole under a temporary name, and all of them are put in place together when the command has done
+its work. Ctrl-C at any moment before that (start-up, loading, compiling, rendering, writing) is
+one line, exit status 130, and the output folders as they were; once the files are in place it
+comes too late and is ignored (the command ends as it would have). Python's own start-up, before
+the first line of this module runs, is the one moment left to Python.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
-import time
-import warnings
-from pathlib import Path
 
 from .errors import WhittedError
 
+# Only the standard library's smallest and this package's errors are imported here: the module is
+# imported before `main` can hold Ctrl-C back, and each import is a moment Ctrl-C would cut short.
 
-def parser() -> argparse.ArgumentParser:
-    main = argparse.ArgumentParser(prog="whitted", description="A classic Whitted ray tracer on Mitsuba 3.")
+MAX_THREADS = 1024  # -t: more threads than this cannot be meant (thread creation fails long before)
+
+
+def _classes():
+    """argparse's classes as the command uses them, made on first use (argparse is imported then)."""
+    import argparse
+
+    class Parser(argparse.ArgumentParser):
+        """argparse with errors in one line, as every other mistake in the input is."""
+
+        def error(self, message):
+            command = self.prog.removeprefix("whitted").strip()
+            where = f"{command}: " if command else ""
+            text = " ".join(str(message).split())
+            self.exit(2, f"whitted: error: {where}{text} (see {self.prog} --help)\n")
+
+    class VersionAction(argparse.Action):
+        """``--version``: the versions are looked up only when asked (reading the installed
+        packages' metadata costs ~0.07 s, on every command if done while building the parser)."""
+
+        def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+            super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+        def __call__(self, parser, namespace, values, option_string=None):
+            print(version_line())
+            parser.exit()
+
+    return Parser, VersionAction
+
+
+def parser():
+    Parser, VersionAction = _classes()
+    main = Parser(prog="whitted", description="A classic Whitted ray tracer on Mitsuba 3.")
     main.add_argument("--version", action=VersionAction, help="show the versions and exit")
-    commands = main.add_subparsers(dest="command", required=True)
+    commands = main.add_subparsers(dest="command", required=True, parser_class=Parser)
 
-    render = commands.add_parser("render", help="render scenes to EXR + PNG")
-    render.add_argument("scenes", nargs="+", metavar="SCENE", help="Mitsuba XML scene file(s)")
+    render = commands.add_parser(
+        "render", help="render scenes to EXR + PNG",
+        description="Render scenes to EXR (every channel) + PNG (RGB). The options --size, --spp, "
+                    "--aa and --max-depth set the scene's <default>s of those names, as -D does; "
+                    "a -D that sets the same <default> to another value is an error (give one or "
+                    "the other).")
+    render.add_argument("scenes", nargs="+", metavar="SCENE", help="Mitsuba XML scene file(s), or shipped scenes by name (brief, stages/04_shadows, 04_shadows, mitsuba/cornell_box)")
     render.add_argument("-o", "--output", help="output .exr (the .png is written beside it), or a folder "
                                                "for several scenes; default out/<scene name>.exr")
     render.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME=VALUE",
-                        help="set the scene's <default name=NAME> (as mitsuba -D does); repeatable")
+                        help="set the scene's <default name=NAME> (as mitsuba -D does); repeatable; "
+                             "it may not contradict --size, --spp, --aa or --max-depth")
     render.add_argument("--size", help="image size WIDTHxHEIGHT (the scene's width/height, or resx/resy)")
-    render.add_argument("--spp", type=int, help="samples per pixel (the scene's spp, or the sampler's count)")
-    render.add_argument("--aa", type=int, help="n: n x n supersampling at the sub-cell centres (spp = n^2)")
+    render.add_argument("--spp", type=int, help="samples per pixel (the scene's spp, or the sampler's "
+                                                "count); a stratified sampler rounds it up to a square "
+                                                "and says so")
+    render.add_argument("--aa", type=int, help="n: n x n supersampling at the sub-cell centres "
+                                               "(spp = n^2, n at most 64)")
     render.add_argument("--adaptive", type=float, metavar="T",
                         help="adaptive supersampling: 1 ray per pixel, then n x n (--aa N, default the "
                              "scene's or 4) where a pixel's sRGB colour differs from a neighbour's by more "
@@ -65,22 +107,35 @@ def parser() -> argparse.ArgumentParser:
                         help="with --adaptive: also refine where a pixel's footprint covers more than "
                              "one texture cell or texel (the aliasing no comparison of rays sees)")
     render.add_argument("--max-depth", type=int, help="surface interactions per branch (overrides max_depth)")
-    render.add_argument("-t", "--threads", type=int, help="number of CPU threads (default: all cores)")
+    render.add_argument("-t", "--threads", type=int,
+                        help=f"number of CPU threads (default: all cores; at most {MAX_THREADS})")
     render.add_argument("--variant", help="Mitsuba variant (default: cuda_ad_rgb with a GPU, else llvm_ad_rgb)")
     render.add_argument("--engine", default="mitsuba", choices=("mitsuba", "reference"),
                         help="mitsuba (the plugins) or reference (the numpy tracer)")
     render.add_argument("--integrator", metavar="NAME[:key=value,...]",
                         help="render with this Mitsuba integrator instead of the scene's, e.g. "
-                             "path, path:max_depth=8, volpath, direct")
+                             "path, path:max_depth=8, volpath, direct, \"aov:aovs=dd:depth,nn:sh_normal\" "
+                             "(a value may hold commas: a comma starts a new pair only before key=)")
+    render.add_argument("--physical-light", action="store_true",
+                        help="with --integrator: the scene's point lights in the brief's units (no "
+                             "falloff) times pi d0^2 (d0: the median distance from the light to what "
+                             "the camera sees), the light Mitsuba's units need for the same "
+                             "brightness there (whitted.physical)")
 
     stages = commands.add_parser("stages", help="render every feature stage and a contact sheet")
-    stages.add_argument("--scenes", default="scenes/stages", help="folder of NN_name.xml stage scenes")
+    stages.add_argument("--scenes", help="folder of NN_name.xml stage scenes (default: the shipped stages)")
     stages.add_argument("--out", default="out", help="output folder (default out/)")
     stages.add_argument("--size", help="WIDTHxHEIGHT for every stage (default: each scene's)")
     stages.add_argument("--variant")
 
-    effects = commands.add_parser("effects", help="print the effects the integrator will simulate")
-    effects.add_argument("scene")
+    effects = commands.add_parser(
+        "effects", help="print the effects the integrator will simulate",
+        description="Print what the whitted integrator will simulate for each scene (the Effects "
+                    "record); for a scene whose integrator is a stock one, what whitted would "
+                    "simulate in Mitsuba's units (--integrator whitted:units=mitsuba).")
+    effects.add_argument("scenes", nargs="+", metavar="SCENE")
+    effects.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME=VALUE",
+                         help="set the scene's <default name=NAME>; repeatable")
     effects.add_argument("--json", action="store_true", help="print the Effects record as JSON")
     effects.add_argument("--variant")
 
@@ -112,18 +167,6 @@ def parser() -> argparse.ArgumentParser:
     return main
 
 
-class VersionAction(argparse.Action):
-    """``--version``: the versions are looked up only when asked (reading the installed packages'
-    metadata costs ~0.07 s, on every command if done while building the parser)."""
-
-    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
-        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
-
-    def __call__(self, parser, namespace, values, option_string=None):
-        print(version_line())
-        parser.exit()
-
-
 def version_line() -> str:
     from importlib.metadata import PackageNotFoundError, version
 
@@ -142,46 +185,69 @@ def version_line() -> str:
 # ---- render ------------------------------------------------------------------------------------
 
 def defines(pairs: list[str]) -> dict[str, str]:
-    """-D NAME=VALUE options as a dict."""
+    """-D NAME=VALUE options as a dict (a name given twice must have one value)."""
     values = {}
     for pair in pairs:
         name, equals, value = pair.partition("=")
         if not equals or not name.strip():
             raise WhittedError(f"-D '{pair}': expected NAME=VALUE, like -D spp=16")
-        values[name.strip()] = value.strip()
+        name, value = name.strip(), value.strip()
+        if name in values and values[name] != value:
+            raise WhittedError(f"-D {name}={values[name]} and -D {name}={value}: give {name} once")
+        values[name] = value
     return values
 
 
-def outputs(scenes: list[str], output: str | None) -> list[Path]:
+def outputs(scenes: list[str], output: str | None):
     """The .exr each scene is written to: -o FILE for one scene, -o DIR or out/ for several."""
+    from pathlib import Path
+
+    from .files import make_folder
+
     if output is not None and len(scenes) == 1 and not Path(output).is_dir():
         return [Path(output)]
     if output is not None and not Path(output).is_dir():
         raise WhittedError(f"-o {output}: with several scenes, -o names an existing folder")
-    folder = Path(output) if output is not None else Path("out")
-    folder.mkdir(exist_ok=True)
     stems = [Path(scene).stem for scene in scenes]
     repeated = sorted({stem for stem in stems if stems.count(stem) > 1})
     if repeated:
         raise WhittedError(f"several scenes are named {repeated[0]}.xml: they would be written to one "
                            f"file; render them one at a time with -o")
+    folder = Path(output) if output is not None else make_folder("out")
     return [folder / f"{stem}.exr" for stem in stems]
 
 
 def command_render(args) -> int:
-    from .images import output_paths, save_render
-    from .render import render_file
+    import time
 
+    from .files import held_interrupts
+
+    with held_interrupts():
+        from .images import output_paths, save_render
+        from .progress import Progress
+        from .render import check_file, render_file
+
+    from .shipped import resolve
+
+    extra = defines(args.defines)
+    args.scenes = [str(resolve(scene)) for scene in args.scenes]  # a file, or a shipped scene's name
     paths = outputs(args.scenes, args.output)
     for path in paths:
         output_paths(path)  # check every name and folder before spending time on a render
-    extra = defines(args.defines)
+    for scene in args.scenes:  # and every scene file, as far as it can be checked unloaded: a
+        # mistake in the last of several scenes is found before the first is rendered
+        check_file(scene, size=args.size, spp=args.spp, aa=args.aa, max_depth=args.max_depth,
+                   extra=extra, adaptive=args.adaptive, recurse=args.recurse, corners=args.corners,
+                   footprints=args.footprints, engine=args.engine)
     if args.engine == "mitsuba":
         use_mitsuba(args.variant, args.threads)
     elif args.threads is not None:
         raise WhittedError("-t/--threads applies to the mitsuba engine only")
-    from .progress import Progress
+    if args.physical_light and args.integrator is None:
+        raise WhittedError("--physical-light scales the light for another integrator: give "
+                           "--integrator too (e.g. --integrator path --physical-light)")
 
+    results = []
     with Progress(3 * len(args.scenes), "render", min_seconds=PROGRESS_SECONDS) as bar:
         for scene, path in zip(args.scenes, paths):
             image, stats = render_file(scene, size=args.size, spp=args.spp, aa=args.aa,
@@ -189,43 +255,85 @@ def command_render(args) -> int:
                                        engine=args.engine, extra=extra, adaptive=args.adaptive,
                                        recurse=args.recurse, integrator=args.integrator,
                                        progress=bar.step, corners=args.corners,
-                                       footprints=args.footprints)
+                                       footprints=args.footprints,
+                                       physical_light=args.physical_light)
             started = time.perf_counter()
-            exr, png = save_render(path, image, stats.metadata(scene))
+            exr, png = save_render(path, image, stats.metadata(scene), channels=stats.channels)
             written = time.perf_counter() - started
-            bar.step(f"wrote {exr.name} and {png.name}")
-            bar.write(f"wrote {exr} and {png} ({written:.2f} s)\n{stats.line()}")
+            if png is not None:
+                bar.step(f"wrote {exr.name} and {png.name}")
+                results.append(f"wrote {exr} and {png} ({written:.2f} s)\n{stats.line()}")
+            else:
+                bar.step(f"wrote {exr.name}")
+                results.append(f"wrote {exr} ({', '.join(stats.channels)}; no RGB channels, so no "
+                               f"PNG) ({written:.2f} s)\n{stats.line()}")
+    done()
+    for text in results:
+        print(text)
     return 0
 
 
 # ---- stages, effects ---------------------------------------------------------------------------
 
 def command_stages(args) -> int:
-    from .stages import render_all
+    from pathlib import Path
+
+    from .files import held_interrupts, make_folder
 
     use_mitsuba(args.variant)
-    sheet = render_all(Path(args.scenes), Path(args.out), size=args.size, variant=args.variant)
+    with held_interrupts():
+        import matplotlib.pyplot  # noqa: F401  (the contact sheet's, imported whole here)
+
+        from .stages import render_all
+    from .shipped import stages
+
+    out = make_folder(args.out)
+    sheet = render_all(Path(args.scenes) if args.scenes else stages(), out, size=args.size,
+                       variant=args.variant)
+    done()
     print(f"wrote {sheet}")
     return 0
 
 
 def command_effects(args) -> int:
+    import json
     from dataclasses import asdict
 
-    from .loading import load_scene
-    from .registry import is_plugin
+    from .files import held_interrupts
 
     use_mitsuba(args.variant)
-    scene = load_scene(args.scene)
-    integrator = scene.integrator()
-    if not is_plugin(integrator, "whitted"):
-        raise WhittedError(f"{args.scene}: the scene's integrator is not 'whitted'")
-    effects = integrator.prepare(scene)
+    with held_interrupts():
+        import mitsuba as mi
+
+        from .loading import load_scene
+        from .registry import is_plugin
+        from .shipped import resolve
+        from .stock import plugin_name
+
+    extra = defines(args.defines)
+    records = {}
+    for path in (str(resolve(scene)) for scene in args.scenes):
+        scene = load_scene(path, extra, inspect=False)
+        integrator = scene.integrator()
+        note = ""
+        if not is_plugin(integrator, "whitted"):
+            note = (f" (the scene's integrator is {plugin_name(integrator)}: what "
+                    f"--integrator whitted:units=mitsuba would simulate)")
+            integrator = mi.load_dict({"type": "whitted", "units": "mitsuba"}, parallel=False)
+        try:
+            effects = integrator.prepare(scene)
+        except WhittedError as exc:
+            raise WhittedError(f"{path}: {exc}") from None
+        records[path] = (effects, note, int(scene.sensors()[0].sampler().sample_count()))
     if args.json:
-        print(json.dumps(asdict(effects), indent=2))
-    else:
-        print(f"{args.scene}: {', '.join(effects.present()) or 'local shading only'} "
-              f"({effects.lights} light{'s' if effects.lights != 1 else ''})")
+        report = {path: asdict(effects) for path, (effects, _, _) in records.items()}
+        print(json.dumps(next(iter(report.values())) if len(report) == 1 else report, indent=2))
+        return 0
+    for path, (effects, note, spp) in records.items():
+        print(f"{path}: {', '.join(effects.present()) or 'local shading only'} "
+              f"({effects.lights} light{'s' if effects.lights != 1 else ''}; supersampling "
+              f"{'on' if effects.supersampling else 'off'}, {spp} sample{'s' if spp != 1 else ''} "
+              f"per pixel){note}")
     return 0
 
 
@@ -243,6 +351,8 @@ def _limit(value, option: str):
 
 def command_compare(args) -> int:
     """Print the metrics; 0, or 1 when a --max-* limit is exceeded."""
+    import json
+
     require("flip_evaluator", "colour")
     from .compare import LABELS, METRICS, check_map_path, compare_files, format_value, write_heat_map
 
@@ -257,6 +367,7 @@ def command_compare(args) -> int:
         exceeded.append(f"nonfinite {metrics['nonfinite']}: NaN or infinite pixels")
     if map_path is not None:
         write_heat_map(map_path, a, b)
+    done()
 
     if args.json:
         report = {"a": str(args.a), "b": str(args.b), "width": int(a.shape[1]), "height": int(a.shape[0]),
@@ -281,11 +392,14 @@ def command_compare(args) -> int:
 # ---- study -------------------------------------------------------------------------------------
 
 def command_study(args) -> int:
+    from pathlib import Path
+
     require("flip_evaluator", "colour", "matplotlib")
     from .study import run_study, verdict_lines
 
     report = run_study(args.scene, size=args.size, out=Path(args.out), repeat=args.repeat,
                        variant=args.variant, check=not args.no_check, physical_spp=args.physical_spp)
+    done()
     check = report["check"]
     if check:
         print(f"truth against the reference engine at {check['width']}x{check['height']}: FLIP "
@@ -303,19 +417,33 @@ PROGRESS_SECONDS = 2.0  # in a log, a render's progress line for each step that 
 PACKAGES = {"flip_evaluator": "flip-evaluator", "colour": "colour-science", "matplotlib": "matplotlib"}
 
 
+def done() -> None:
+    """The command's work is done: its files go into place, and Ctrl-C from now on is too late
+    to take them back (it is ignored; the command ends as it would have)."""
+    from .files import commit, finished
+
+    finished()
+    commit()
+
+
 def require(*modules: str) -> None:
     """Refuse, before any work, a command whose run-time packages are missing (each is imported
-    here: the command imports it anyway, and an import that fails is what counts)."""
+    here, Ctrl-C held back: the command imports it anyway, and an import that fails is what
+    counts)."""
     import importlib
+    import warnings
+
+    from .files import held_interrupts
 
     missing = []
-    for module in modules:
-        try:
-            with warnings.catch_warnings():  # colour-science warns about its optional packages
-                warnings.simplefilter("ignore")
-                importlib.import_module(module)
-        except ImportError:
-            missing.append(PACKAGES.get(module, module))
+    with held_interrupts():
+        for module in modules:
+            try:
+                with warnings.catch_warnings():  # colour-science warns about its optional packages
+                    warnings.simplefilter("ignore")
+                    importlib.import_module(module)
+            except ImportError:
+                missing.append(PACKAGES.get(module, module))
     if missing:
         raise WhittedError(f"this command needs {', '.join(missing)}, which is not installed: "
                            f"pip install {' '.join(missing)} (or reinstall whitted-mitsuba)")
@@ -323,22 +451,39 @@ def require(*modules: str) -> None:
 
 def use_mitsuba(variant: str | None, threads: int | None = None) -> None:
     """Choose the variant, register the plugins, set the thread count, and keep Mitsuba's own
-    log to errors: our messages say what matters, once, in one line."""
-    import drjit as dr
-    import mitsuba as mi
+    log to errors: our messages say what matters, once, in one line. Ctrl-C is held back
+    meanwhile: Dr.Jit or Mitsuba half imported aborts the process at exit."""
+    import os
 
-    import whitted
+    from .files import held_interrupts
 
     if threads is not None:
+        cores = os.cpu_count() or 1
         if threads < 1:
             raise WhittedError(f"-t {threads}: must be at least 1 thread")
-        dr.set_thread_count(threads)
-    whitted.register(variant)
-    mi.set_log_level(mi.LogLevel.Error)
+        if threads > MAX_THREADS:
+            raise WhittedError(f"-t {threads}: at most {MAX_THREADS} threads (this machine has "
+                               f"{cores} cores; more threads than cores render no faster)")
+    with held_interrupts():
+        import drjit as dr
+        import mitsuba as mi
+
+        import whitted
+
+        if threads is not None:
+            try:
+                dr.set_thread_count(threads)
+            except RuntimeError as exc:
+                dr.set_thread_count(os.cpu_count() or 1)
+                raise WhittedError(f"-t {threads}: cannot start {threads} threads "
+                                   f"({str(exc).strip()}); this machine has {os.cpu_count()} "
+                                   f"cores") from None
+        whitted.register(variant)
+        mi.set_log_level(mi.LogLevel.Error)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
-    print(f"whitted: warning: {message}", file=sys.stderr)
+    print(f"whitted: warning: {' '.join(str(message).split())}", file=sys.stderr)
 
 
 COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects,
@@ -346,25 +491,61 @@ COMMANDS = {"render": command_render, "stages": command_stages, "effects": comma
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
-    with warnings.catch_warnings():
-        warnings.simplefilter("always", RuntimeWarning)
-        warnings.showwarning = _show_warning
-        try:
-            status = COMMANDS[args.command](args)
-            sys.stdout.flush()  # here, where a reader that went away is caught, not at exit
-            return status
-        except WhittedError as exc:
-            print(f"whitted: error: {exc}", file=sys.stderr)
-            return 2
-        except KeyboardInterrupt:
-            print("whitted: interrupted", file=sys.stderr)
-            return 130
-        except BrokenPipeError:  # the reader went away (`whitted compare ... | head -3`): stop quietly
-            import os
+    """Run the command ``argv`` (None: the process's own arguments, as the ``whitted`` program;
+    its SIGINT is then left ignored when main returns, for the last moments of the process)."""
+    try:
+        from . import files
 
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit's flush
-            return 141  # as a shell reports a process ended by SIGPIPE
+        previous = files.install_interrupt_handler()
+    except KeyboardInterrupt:  # before whitted's handler is there: Python's raised it
+        return _interrupted()
+    try:
+        files.moment("start")
+        with files.held_interrupts():
+            import warnings
+
+            args = parser().parse_args(argv)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", RuntimeWarning)
+            warnings.showwarning = _show_warning
+            try:
+                from .variant import speaking_to
+
+                with files.all_or_nothing(), speaking_to("cli"):
+                    status = COMMANDS[args.command](args)
+                sys.stdout.flush()  # here, where a reader that went away is caught, not at exit
+                return status
+            except KeyboardInterrupt:
+                return _interrupted()
+            except WhittedError as exc:
+                if files.interrupted():  # e.g. Mitsuba's loader reporting a KeyboardInterrupt
+                    return _interrupted()
+                print(f"whitted: error: {exc}", file=sys.stderr)
+                return 2
+            except BrokenPipeError:  # the reader went away (`whitted compare ... | head -3`): stop quietly
+                import os
+
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit's flush
+                return 141  # as a shell reports a process ended by SIGPIPE
+            except Exception:
+                if files.interrupted():  # whatever a Ctrl-C cut short, it is the interruption
+                    return _interrupted()
+                raise
+    except KeyboardInterrupt:  # in the start-up, before the command ran
+        return _interrupted()
+    finally:
+        files.restore_interrupt_handler(None if argv is None else previous)
+
+
+def _interrupted() -> int:
+    files = sys.modules.get(f"{__package__}.files")
+    if files is not None:
+        files.finished()  # a second Ctrl-C while we stop changes nothing
+    try:
+        print("whitted: interrupted", file=sys.stderr, flush=True)
+    except OSError:
+        pass
+    return 130
 
 
 if __name__ == "__main__":

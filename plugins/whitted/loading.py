@@ -51,7 +51,19 @@ def _numbers(texts: list[str]) -> list[float]:
     return [float(part) for text in texts for part in text.replace(",", " ").split()]
 
 
-def _check_transform(path, node, parent, values: dict[str, str]) -> None:
+def _text(text: str, values: dict[str, str], defines: dict[str, object]) -> str:
+    """How a value was written and what it came to, for a message: '$spp', which -D spp=abc made
+    'abc' (or the scene's <default> did)."""
+    substituted = scenefile.substitute(text, values)
+    if substituted == text:
+        return f"'{text}'"
+    names = scenefile.PARAMETER.findall(text)
+    sources = [f"-D {name}={defines[name]}" if name in defines
+               else f"<default name=\"{name}\" value=\"{values.get(name)}\">" for name in names]
+    return f"'{text}', which {' and '.join(sources)} made '{substituted}'"
+
+
+def _check_transform(path, node, parent, values: dict[str, str], defines=None) -> None:
     """Every number of a transform step finite; a scale not 0 (it would flatten the shape away)."""
     owner = parent.get("name") if parent is not None else None
     where = f"{path}: <{node.tag}> in <transform name=\"{owner}\">"
@@ -61,52 +73,89 @@ def _check_transform(path, node, parent, values: dict[str, str]) -> None:
         try:
             numbers += _numbers([text])
         except ValueError:
-            raise WhittedError(f"{where}: attribute {key}=\"{text}\" is not a number") from None
+            raise WhittedError(f"{where}: attribute {key}={_text(node.get(key), values, defines or {})} "
+                               f"is not a number") from None
     if any(not math.isfinite(number) for number in numbers):
         raise WhittedError(f"{where}: must be finite, got {numbers}")
     if node.tag == "scale" and any(number == 0 for number in numbers):
         raise WhittedError(f"{where}: a scale of 0 flattens the shape to nothing, got {numbers}")
 
 
-def check_values(scene: scenefile.SceneFile, values: dict[str, str]) -> None:
+def check_scene(scene: scenefile.SceneFile, overrides: dict[str, object] | None = None) -> dict[str, str]:
+    """Check a parsed scene with ``overrides`` before either engine reads it: a <sensor> to render
+    from, every override a used <default>, every value (`check_values`). Returns the values."""
+    if scene.root.find("sensor") is None:
+        raise WhittedError(f"{scene.path}: the scene has no <sensor> (a camera) to render from")
+    values = scene.values(overrides)
+    check_values(scene, values, overrides)
+    return values
+
+
+def _check_file(scene: scenefile.SceneFile, node, parent, values: dict[str, str]) -> None:
+    """A file a plugin reads (a texture, a mesh) must not be a folder (Mitsuba would call it
+    missing, or fail reading it)."""
+    text = scenefile.substitute(node.get("value"), values)
+    if scene.resolve(text).is_dir():
+        raise WhittedError(f"{scene.file_of(node)}: {_describe(node, parent)}: '{text}' is a folder, "
+                           f"not a file")
+
+
+def check_values(scene: scenefile.SceneFile, values: dict[str, str],
+                 defines: dict[str, object] | None = None) -> None:
     """Refuse numbers Mitsuba would take silently but cannot render: NaN, a radius of 0, ...
 
-    ``values``: the scene's defaults with the overrides applied.
+    ``values``: the scene's defaults with the overrides applied; ``defines``: the overrides (a
+    message names the one that made a bad value). Both engines check a scene here.
     """
     path, root = scene.path, scene.root
+    defines = dict(defines or {})
     if root.find("sensor") is None:
         raise WhittedError(f"{path}: the scene has no <sensor> (a camera) to render from")
     parents = {child: parent for parent in root.iter() for child in parent}
     for node in root.iter():
         parent = parents.get(node)
         if node.tag in TRANSFORM_TAGS:
-            _check_transform(path, node, parent, values)
+            _check_transform(scene.file_of(node), node, parent, values, defines)
             continue
         name = node.get("name")
+        if node.tag == "string" and name == "filename" and node.get("value"):
+            _check_file(scene, node, parent, values)
+            continue
         if node.tag not in VALUE_TAGS or name is None:
             continue
-        where = f"{path}: {_describe(node, parent)}"
+        where = f"{scene.file_of(node)}: {_describe(node, parent)}"
         texts = [node.get("value")] if node.get("value") is not None else [
             node.get(axis) for axis in ("x", "y", "z") if node.get(axis) is not None]
+        written = node.get("value") if node.get("value") is not None else " ".join(texts)
+        substituted = [scenefile.substitute(text, values) for text in texts]
+        for text in substituted:
+            for unknown in scenefile.PARAMETER.findall(text):
+                if unknown in values:  # a value that names a parameter itself: not substituted again
+                    continue
+                raise WhittedError(f"{where}: ${unknown} has no <default name=\"{unknown}\"> (declare "
+                                   f"it at the top of the scene)")
+        made = "" if substituted == texts else f" ({_text(written, values, defines)})"
         try:
-            numbers = _numbers([scenefile.substitute(text, values) for text in texts])
+            numbers = _numbers(substituted)
+            if texts and not numbers:
+                raise ValueError("empty")
         except ValueError:
-            raise WhittedError(f"{where}: not a number: '{node.get('value')}'") from None
+            raise WhittedError(f"{where}: not a number: {_text(written, values, defines)}") from None
         if any(not math.isfinite(number) for number in numbers):
-            raise WhittedError(f"{where}: must be finite, got {numbers}")
+            raise WhittedError(f"{where}: must be finite, got {numbers}{made}")
         if node.tag == "integer" and any(number != int(number) for number in numbers):
-            raise WhittedError(f"{where}: must be an integer, got {numbers}")
+            raise WhittedError(f"{where}: must be an integer, got {numbers}{made}")
         if node.tag == "integer" and any(abs(number) > INT32_MAX for number in numbers):
-            raise WhittedError(f"{where}: {numbers[0]:.0f} does not fit in a 32-bit integer")
+            raise WhittedError(f"{where}: {numbers[0]:.0f} does not fit in a 32-bit integer{made}")
         rule = (parent.get("type") if parent is not None else None, name)
         if rule in POSITIVE and any(number <= 0 for number in numbers):
-            raise WhittedError(f"{where}: must be > 0, got {numbers}")
+            raise WhittedError(f"{where}: must be > 0, got {numbers}{made}")
         if rule in AT_LEAST_ONE and any(number < 1 for number in numbers):
-            raise WhittedError(f"{where}: must be at least 1, got {numbers}")
+            raise WhittedError(f"{where}: must be at least 1, got {numbers}{made}")
         if rule in UNIT_RANGE and any(number < 0 or number > 1 for number in numbers):
-            raise WhittedError(f"{where}: must lie in [0, 1], got {numbers}")
+            raise WhittedError(f"{where}: must lie in [0, 1], got {numbers}{made}")
         if rule in NON_NEGATIVE and any(number < 0 for number in numbers):
-            raise WhittedError(f"{where}: must not be negative, got {numbers}")
+            raise WhittedError(f"{where}: must not be negative, got {numbers}{made}")
 
 
 def mitsuba_message(error: Exception) -> str:
@@ -137,7 +186,7 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None, *,
     from .registry import is_plugin
 
     scene_file = scenefile.read(path)
-    check_values(scene_file, scene_file.values(overrides))
+    check_scene(scene_file, overrides)
     values = scene_file.overrides(overrides)
     try:
         # parallel=False: Mitsuba's parallel loader builds stock plugins on worker threads while
@@ -146,6 +195,8 @@ def load_scene(path: str | Path, overrides: dict[str, object] | None = None, *,
         scene = mi.load_file(str(path), parallel=False, **values)
     except RuntimeError as exc:
         message = mitsuba_message(exc)
+        if "KeyboardInterrupt" in message:  # Ctrl-C inside one of our plugins, as Mitsuba reports it
+            raise KeyboardInterrupt from None
         raise WhittedError(message if str(path) in message else f"{path}: {message}") from None
     integrator = scene.integrator()
     if integrator is None:

@@ -14,8 +14,23 @@ The CLI, the stage scripts and the tests call it; it returns the image and its `
 
 The options are scene parameters where the scene declares them: ``size`` sets the
 ``<default>``s width and height (or resx and resy, as many published Mitsuba scenes name them),
-``spp`` and ``max_depth`` theirs, ``extra`` any (``-D``). A scene without an spp default renders
-``spp`` samples anyway, as ``mi.render(scene, spp=...)`` does.
+``spp`` and ``max_depth`` theirs, ``extra`` any (``-D``). An option and an ``extra`` that set
+one default to different values contradict each other: an error, whichever was meant. A scene
+without an spp default, or one that declares it and uses it nowhere, renders ``spp`` samples
+anyway, as ``mi.render(scene, spp=...)`` does (both engines alike). A stratified sampler takes a
+square number of samples: asked for another, it renders the next square, and a warning says so.
+``aa`` is at most `MAX_AA`; a render of more than `LARGE_RAYS` camera rays says so before it
+starts.
+
+The image has every channel the film and integrator give (R, G, B; A for an rgba film; an AOV
+integrator's channels), named in ``RenderStats.channels``.
+
+``physical_light`` (with ``integrator``): where the scene's own integrator is whitted in the
+brief's units, whose point light does not fall off, and the one rendering it is a stock one (or
+whitted in Mitsuba's units), the point lights are scaled for this render by pi d0^2 (pi with
+falloff "inverse_square"), d0 the median distance from the light to what the camera sees
+(`whitted.physical`): the same brightness there in Mitsuba's units. Without it, such a render
+says in one warning line why it is dark.
 """
 
 from __future__ import annotations
@@ -32,11 +47,13 @@ import numpy as np
 from . import scenefile
 from .errors import WhittedError
 from .statistics import RenderStats
-from .stock import load_integrator, plugin_name
+from .stock import channel_names, load_integrator, plugin_name
 from .timing import compile_seconds, kernel_history
 
 MAX_PIXELS = 1 << 26   # 67 M pixels: refused before anything is allocated
 MAX_SAMPLES = 1 << 31  # camera rays of one render: Dr.Jit indexes arrays with 32-bit integers
+MAX_AA = 64             # --aa: 64 x 64 = 4096 rays per pixel; more cannot be meant
+LARGE_RAYS = 1 << 28    # camera rays above which a render says, before it starts, how many
 TILE_SAMPLES = 1 << 23  # camera rays of one tile: a larger render goes in strips of the film
 TILE_BYTES = 100        # bytes one camera ray of a tile holds at most while it is traced (measured ~40)
 IMAGE_BYTES = 24        # bytes a pixel holds: float32 RGB, the PNG's 8 bits, and the EXR encoder's
@@ -71,25 +88,42 @@ class Request:
     recurse: float | None = None
     corners: int | None = None    # Whitted's corner scheme (levels) instead of n x n refinement
     footprints: bool = False      # the footprint rule
+    spp_from: str = ""            # the option that asked for the samples per pixel ("--spp 5")
 
 
 def request_of(scene_path, *, size=None, spp=None, aa=None, max_depth=None, extra=None,
                adaptive=None, recurse=None, corners=None, footprints=False,
                engine="mitsuba") -> Request:
     """Check the options against each other and against the scene's declared defaults."""
-    declared = scenefile.read(scene_path).defaults
-    request = Request(dict(extra or {}), aa=aa, adaptive=adaptive, recurse=recurse,
+    scene = scenefile.read(scene_path)
+    declared = scene.defaults
+    extra = dict(extra or {})
+    request = Request(dict(extra), aa=aa, adaptive=adaptive, recurse=recurse,
                       corners=corners, footprints=footprints)
+
+    def set_default(name, value, option):
+        """An option's value for a <default>; -D may not give it another."""
+        if name in extra and str(extra[name]).strip() != str(value):
+            raise WhittedError(f"-D {name}={extra[name]} and {option} both set {name}, to different "
+                               f"values: give one of them")
+        request.overrides[name] = value
+
     if (corners is not None or footprints) and adaptive is None:
         raise WhittedError("--corners and --footprints are kinds of --adaptive: give --adaptive T too")
     if corners is not None and (recurse is not None or aa is not None):
         raise WhittedError("--corners D sets the levels itself: not with --recurse or --aa")
     names = next((pair for pair in SIZE_NAMES if set(pair) <= set(declared)), SIZE_NAMES[0])
-    request.overrides.update(size_overrides(size, names))
+    for name, value in size_overrides(size, names).items():
+        set_default(name, value, f"--size {size}")
     if spp is not None and aa is not None:
         raise WhittedError("give --spp or --aa, not both")
     if aa is not None and aa < 1:
         raise WhittedError(f"--aa {aa}: must be at least 1 (n x n rays per pixel)")
+    if aa is not None and aa > MAX_AA:
+        raise WhittedError(f"--aa {aa}: {aa}x{aa} = {aa * aa} rays per pixel is more than the "
+                           f"{MAX_AA}x{MAX_AA} this renderer takes (a pixel's colour stops changing "
+                           f"long before; use --spp for a path tracer's many samples)")
+    option = f"--spp {spp}"
     if adaptive is not None:  # its thresholds are checked by `render_adaptive`
         if spp is not None:
             raise WhittedError("--adaptive takes --aa N (the n x n of refined pixels), not --spp")
@@ -98,18 +132,34 @@ def request_of(scene_path, *, size=None, spp=None, aa=None, max_depth=None, extr
     elif recurse is not None:
         raise WhittedError("--recurse is the second level of --adaptive: give --adaptive T too")
     elif aa is not None:
-        spp = aa * aa
+        spp, option = aa * aa, f"--aa {aa}"
+    if "spp" in extra:
+        request.spp_from = f"-D spp={extra['spp']}"
     if spp is not None:
         if spp < 1:
             raise WhittedError(f"--spp {spp}: must be at least 1")
-        if "spp" in declared:
-            request.overrides["spp"] = spp
-        else:
+        request.spp_from = option
+        if "spp" in declared and "spp" in scene.used:
+            set_default("spp", spp, option)
+        elif "spp" in extra:
+            raise WhittedError(f"-D spp={extra['spp']} and {option} both set the samples per pixel: "
+                               f"give one of them")
+        else:  # the sampler's own count, as mi.render(spp=...) replaces it
             request.spp = spp
     if max_depth is not None:
         if max_depth < 1:
             raise WhittedError(f"--max-depth {max_depth}: must be at least 1")
-        request.overrides["max_depth"] = max_depth
+        set_default("max_depth", max_depth, f"--max-depth {max_depth}")
+    return request
+
+
+def check_file(scene_path, **options) -> Request:
+    """What can be checked of a render before loading anything: the options (`request_of`) and
+    the scene file with them (`whitted.loading.check_scene`, as both engines check it)."""
+    from .loading import check_scene
+
+    request = request_of(scene_path, **options)
+    check_scene(scenefile.read(scene_path), request.overrides)
     return request
 
 
@@ -122,16 +172,72 @@ def check_sampler(scene, request: Request) -> None:
                       f"pixel where it puts them, not at the {request.aa}x{request.aa} sub-cell "
                       f"centres (use <sampler type=\"stratified\"> with <boolean name=\"jitter\" "
                       f"value=\"false\"/>)", RuntimeWarning, stacklevel=3)
+    if kind == "StratifiedSampler":
+        warn_rounding(request)
+
+
+def warn_rounding(request: Request) -> None:
+    """A stratified sampler (the reference's too) renders the next square number of samples:
+    say so when the options asked for another."""
     asked = request.spp or request.overrides.get("spp")
-    if kind == "StratifiedSampler" and asked is not None and math.isqrt(int(asked)) ** 2 != int(asked):
-        side = math.isqrt(int(asked)) + 1
-        warnings.warn(f"--spp {asked}: the stratified sampler takes a square number of samples; "
-                      f"it renders {side * side} ({side}x{side})", RuntimeWarning, stacklevel=3)
+    try:
+        asked = int(asked) if asked is not None else None
+    except (TypeError, ValueError):
+        return  # not a number: refused where the scene is checked
+    if asked is not None and asked >= 1 and math.isqrt(asked) ** 2 != asked:
+        side = math.isqrt(asked) + 1
+        warnings.warn(f"{request.spp_from or f'--spp {asked}'}: the stratified sampler takes a square "
+                      f"number of samples; it renders {side * side} ({side}x{side})", RuntimeWarning,
+                      stacklevel=3)
+
+
+def warn_large(scene_path, width: int, height: int, spp: int) -> None:
+    rays = width * height * spp
+    if rays > LARGE_RAYS:
+        warnings.warn(f"{scene_path}: {width}x{height} pixels x {spp} spp = {rays} camera rays: "
+                      f"a long render", RuntimeWarning, stacklevel=3)
+
+
+def light_scale(scene, scene_path, renderer, ours: bool, asked: bool) -> float | None:
+    """The factor of `physical_light` for this render (None: leave the light as it is), or the
+    warning that the render will be dark without it."""
+    from .registry import is_plugin
+
+    own = scene.integrator()
+    brief = own is not None and is_plugin(own, "whitted") and own.units == "brief"
+    mitsuba_units = not ours or getattr(renderer, "units", "brief") == "mitsuba"
+    points = [e for e in scene.emitters() if e.class_name() == "PointLight"]
+    colour = ours or plugin_name(renderer) != "aov" or any(
+        str(name).endswith(".R") for name in renderer.aov_names())  # an aov of AOVs only has none
+    if not (brief and mitsuba_units and points and colour):
+        if asked:
+            raise WhittedError(f"{scene_path}: --physical-light scales point lights of the brief's "
+                               f"units (a scene whose integrator is whitted with units \"brief\") for "
+                               f"an integrator in Mitsuba's units: this render has none to scale")
+        return None
+    name = "whitted:units=mitsuba" if ours else plugin_name(renderer)
+    if not asked:
+        falls = "falls off" if own.falloff == "none" else "is divided by pi"
+        warnings.warn(f"{scene_path}: the scene's point light is in the brief's units (its "
+                      f"intensity at any distance), and under {name} it {falls} as Mitsuba's "
+                      f"does: the image will be darker than the brief's; --physical-light scales "
+                      f"it by pi d0^2 for this render", RuntimeWarning, stacklevel=3)
+        return None
+    from .physical import typical_distance
+
+    if own.falloff != "none":  # the brief's I / d^2 is Mitsuba's, but for the pi of its radiance
+        return math.pi
+    try:
+        d0 = typical_distance(scene)
+    except WhittedError as exc:
+        raise WhittedError(f"{scene_path}: --physical-light: {exc}") from None
+    return math.pi * d0 * d0
 
 
 def render_mitsuba(scene_path, request: Request, variant: str | None = None,
-                   integrator: str | None = None, progress=None):
-    """(image (H, W, 3) float32, RenderStats) from the Mitsuba engine.
+                   integrator: str | None = None, progress=None, physical_light: bool = False):
+    """(image (H, W, C) float32, RenderStats) from the Mitsuba engine; C is 3 (R, G, B) unless
+    the film or the integrator gives more channels (``stats.channels`` names them).
 
     ``request.adaptive``: the threshold of adaptive supersampling, with ``request.aa`` (default:
     the scene's own n x n, or 4 x 4 where the scene has one sample per pixel) the n of refined
@@ -147,7 +253,10 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
     from .loading import load_scene
     from .registry import is_plugin
 
+    from .files import moment
+
     start = time.perf_counter()
+    moment("load")
     swapped = load_integrator(integrator) if integrator is not None else None
     scene = load_scene(scene_path, request.overrides,
                        inspect=swapped is None or is_plugin(swapped, "whitted"))
@@ -162,6 +271,9 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
     if request.adaptive is not None and not ours:
         raise WhittedError(f"{scene_path}: --adaptive needs the whitted integrator, not "
                            f"{renderer.class_name()} (use --spp or --aa with it)")
+    if request.adaptive is not None and not mi.is_rgb:
+        raise WhittedError(f"{scene_path}: --adaptive renders in the rgb variants only (its camera "
+                           f"rays develop their own RGB), not {chosen}: use --spp or --aa there")
 
     sensor = scene.sensors()[0]
     width, height = (int(v) for v in sensor.film().crop_size())
@@ -174,15 +286,22 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                            f"camera rays is more than the {MAX_SAMPLES} one render allows")
     check_sampler(scene, request)
     check_memory(scene_path, width, height, spp)
+    scale = light_scale(scene, scene_path, renderer, ours, physical_light) if swapped is not None else None
+    warn_large(scene_path, width, height, spp)
     if progress:
         progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
 
     start = time.perf_counter()
     refined, split, side, for_texture = None, 0, 1, 0
+    channels = ("R", "G", "B")
+    moment("render")
     try:
-        with kernel_history() as history:
+        with kernel_history() as history, scaled(scene, scale):
             if request.adaptive is None:
                 image, tiled = render_in_strips(scene, renderer, spp, request.spp or 0, ours, progress)
+                if image.shape[2] != 3:
+                    alpha = mi.has_flag(sensor.film().flags(), mi.FilmFlags.Alpha)
+                    channels = channel_names(renderer, image.shape[2], alpha=alpha)
             else:
                 from .supersampling import render_adaptive
 
@@ -210,6 +329,11 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
             # Ctrl-C while Python code ran inside a Dr.Jit loop (scalar variants run its body in
             # Python), which reports it as its own RuntimeError: an interruption all the same.
             raise KeyboardInterrupt from None
+        refusal = exc if isinstance(exc, WhittedError) else exc.__cause__
+        if isinstance(refusal, WhittedError):  # the integrator's refusal, which Dr.Jit wraps
+            message = str(refusal)
+            raise WhittedError(message if message.startswith(str(scene_path)) else
+                               f"{scene_path}: {message}") from None
         raise WhittedError(f"{scene_path}: rendering failed: {str(exc).splitlines()[0]}") from None
     render_s = time.perf_counter() - start
     if renderer.should_stop():
@@ -229,8 +353,30 @@ def render_mitsuba(scene_path, request: Request, variant: str | None = None,
                         integrator="whitted" if ours else plugin_name(renderer),
                         described=str(renderer), refined=refined, threshold=request.adaptive,
                         recurse=request.recurse, split=split, corners=request.corners,
-                        for_texture=for_texture)
-    return image[..., :3], stats
+                        for_texture=for_texture, channels=tuple(channels), light_scale=scale)
+    return image, stats
+
+
+class scaled:
+    """``with scaled(scene, factor)``: the scene's point lights times ``factor`` for the block
+    (`whitted.physical.scaled_lights`), restored however it ends; None: as they are."""
+
+    def __init__(self, scene, factor: float | None):
+        self.scene, self.factor, self.lights = scene, factor, None
+
+    def __enter__(self):
+        if self.factor is not None:
+            from .physical import scaled_lights
+
+            self.lights = scaled_lights(self.scene)
+            self.lights.__enter__()
+            self.lights(self.factor)
+        return self
+
+    def __exit__(self, *exc_info):
+        if self.lights is not None:
+            self.lights.__exit__(*exc_info)
+        return False
 
 
 def available_memory() -> int | None:
@@ -286,24 +432,26 @@ def render_in_strips(scene, renderer, spp: int, spp_asked: int, ours: bool, prog
     width, height = (int(v) for v in film.crop_size())
     rows = max(1, TILE_SAMPLES // (width * spp))
     if rows >= height or not dr.is_jit_v(mi.Float):  # one piece (a scalar render holds no wavefront)
-        image = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)[..., :3]
+        image = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)
         return image, renderer.ray_counts() if ours else {}
     strips = (height + rows - 1) // rows
-    if ours and at_sub_cell_centres(scene.sensors()[0], spp):
+    if ours and mi.is_rgb and at_sub_cell_centres(scene.sensors()[0], spp):  # (their rays develop RGB)
         return strips_of_camera_rays(scene, renderer, spp, rows, strips, progress)
     # The crop window is set through the sensor, so that its camera transforms follow the film.
     params = mi.traverse(scene.sensors()[0])
     offset = mi.ScalarPoint2u(params["film.crop_offset"])
     size = mi.ScalarVector2u(params["film.crop_size"])
-    image = np.empty((height, width, 3), dtype=np.float32)
+    image = None  # as many channels as the first strip has
     counts: dict[str, int] = {}
     try:
         for k, top in enumerate(range(0, height, rows)):
             params["film.crop_offset"] = mi.ScalarPoint2u(offset[0], offset[1] + top)
             params["film.crop_size"] = mi.ScalarVector2u(width, min(rows, height - top))
             params.update()
-            strip = mi.render(scene, integrator=renderer, spp=spp_asked)
-            image[top:top + rows] = np.array(strip, dtype=np.float32)[..., :3]
+            strip = np.array(mi.render(scene, integrator=renderer, spp=spp_asked), dtype=np.float32)
+            if image is None:
+                image = np.zeros((height, width, strip.shape[2]), dtype=np.float32)
+            image[top:top + rows] = strip
             del strip
             if ours:
                 for kind, count in renderer.ray_counts().items():
@@ -355,13 +503,23 @@ def render_reference(scene_path, request: Request, progress=None):
     """(image (H, W, 3) float64, RenderStats) from the numpy reference tracer."""
     from . import reference
 
+    from .files import moment
+    from .loading import check_scene
+
     start = time.perf_counter()
-    scene = reference.load_scene(scene_path, {k: str(v) for k, v in request.overrides.items()})
+    moment("load")
+    overrides = {k: str(v) for k, v in request.overrides.items()}
+    check_scene(scenefile.read(scene_path), overrides)  # as the Mitsuba engine does
+    scene = reference.load_scene(scene_path, overrides)
     if request.spp is not None:  # the sampler's own count, as mi.render(spp=...) replaces it
         scene.camera.spp_side = math.isqrt(request.spp - 1) + 1
+    warn_rounding(request)
+    camera = scene.camera
+    warn_large(scene_path, camera.width, camera.height, camera.spp_side ** 2)
     load_s = time.perf_counter() - start
     if progress:
         progress(f"loaded {Path(scene_path).name} ({load_s:.2f} s)")
+    moment("render")
     result = reference.render_scene(scene)
     if progress:
         progress(f"rendered {Path(scene_path).name} ({result.seconds:.2f} s)")
@@ -377,17 +535,27 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
                 engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
                 recurse: float | None = None, integrator: str | None = None, progress=None,
-                corners: int | None = None, footprints: bool = False):
-    """Render ``scene_path`` with the given overrides; returns (image, RenderStats).
+                corners: int | None = None, footprints: bool = False,
+                physical_light: bool = False):
+    """Render ``scene_path`` with the given overrides; returns (image (H, W, C), RenderStats),
+    ``stats.channels`` the names of the C channels (R, G, B for most).
 
-    ``progress``: called with a line after loading and after rendering (or None)."""
+    ``scene_path``: a scene file, or the name of a shipped scene ('brief', 'stages/04_shadows':
+    `whitted.shipped`). ``progress``: called with a line after loading and after rendering (or
+    None)."""
+    from .shipped import resolve
+
     if engine not in ("mitsuba", "reference"):
         raise WhittedError(f"unknown engine '{engine}' (mitsuba or reference)")
+    scene_path = resolve(str(scene_path))
     request = request_of(scene_path, size=size, spp=spp, aa=aa, max_depth=max_depth, extra=extra,
                          adaptive=adaptive, recurse=recurse, corners=corners, footprints=footprints,
                          engine=engine)
     if engine == "mitsuba":
-        return render_mitsuba(scene_path, request, variant, integrator, progress)
+        return render_mitsuba(scene_path, request, variant, integrator, progress, physical_light)
+    if physical_light and integrator is None:
+        raise WhittedError("--physical-light scales the light for another integrator: give "
+                           "--integrator too")
     if variant is not None:
         raise WhittedError("--variant applies to the mitsuba engine only")
     if integrator is not None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import re
 import textwrap
-import sys
 from pathlib import Path
 
 from .errors import WhittedError
@@ -43,7 +42,10 @@ def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: st
 
 
 def run_stage(script: str, argv: list[str] | None = None) -> int:
-    """Entry point of scripts/stage_NN_name.py: render its scene, print what it shows and the stats."""
+    """Entry point of scripts/stage_NN_name.py: say what the stage shows, then render its scene
+    as ``whitted render`` does (its one-line errors, Ctrl-C and all-or-nothing files included)."""
+    from .cli import main
+
     script_path = Path(script).resolve()
     name = script_path.stem.removeprefix("stage_")
     scene = script_path.parent.parent / "scenes" / "stages" / f"{name}.xml"
@@ -52,17 +54,17 @@ def run_stage(script: str, argv: list[str] | None = None) -> int:
     parser.add_argument("--variant", help="Mitsuba variant")
     parser.add_argument("--out", default="out", help="output folder (default out/)")
     args = parser.parse_args(argv)
-    try:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        _, stats = render_stage(scene, out, size=args.size, variant=args.variant)
-    except WhittedError as exc:
-        print(f"{script_path.name}: error: {exc}", file=sys.stderr)
-        return 2
-    print(f"{name}: {stage_title(scene)}")
-    print(f"wrote {out / (name + '.exr')} and .png")
-    print(stats.line())
-    return 0
+    print(f"{name}: {stage_title(scene)}", flush=True)
+    out = Path(args.out)
+    made = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    command = ["render", str(scene), "-o", str(out)]
+    command += ["--size", args.size] if args.size else []
+    command += ["--variant", args.variant] if args.variant else []
+    status = main(command)
+    if status != 0 and made and not any(out.iterdir()):
+        out.rmdir()  # nothing rendered: no folder either
+    return status
 
 
 def contact_sheet(images: list, titles: list[str], path: Path, columns: int = 4) -> None:

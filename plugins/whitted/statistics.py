@@ -37,6 +37,8 @@ class RenderStats:
     split: int = 0
     corners: int | None = None    # Whitted's corner scheme: its levels (refined: cells split)
     for_texture: int = 0          # pixels the footprint rule refined or split alone
+    channels: tuple = ("R", "G", "B")  # the image's channels, as Mitsuba names them
+    light_scale: float | None = None   # --physical-light: the factor of the point lights
 
     def sampling(self) -> str:
         if self.refined is None:
@@ -63,8 +65,10 @@ class RenderStats:
         else:  # a stock integrator: only the camera rays are known
             rays = (f"camera {self.rays.get('camera', 0)}; {self.integrator} counts no others "
                     f"({speed:.2f} M camera rays/s)")
-        return (f"{self.width}x{self.height}, {self.sampling()}, {self.engine}: load {self.load_s:.2f} s, "
-                f"compile {self.compile_s:.2f} s, render {self.render_s:.2f} s; rays: {rays}")
+        light = f", point lights x {self.light_scale:.4g}" if self.light_scale is not None else ""
+        return (f"{self.width}x{self.height}, {self.sampling()}, {self.engine}{light}: load "
+                f"{self.load_s:.2f} s, compile {self.compile_s:.2f} s, render {self.render_s:.2f} s; "
+                f"rays: {rays}")
 
     def metadata(self, scene_path) -> dict[str, str]:
         """What made the image, as an EXR file's header attributes (as renderers write them)."""
@@ -91,5 +95,8 @@ class RenderStats:
                                  f"python {platform.python_version()}"),
             "whitted:render_seconds": f"{self.render_s:.3f}",
             "whitted:rays": ", ".join(f"{kind} {count}" for kind, count in self.rays.items()),
+            **({"whitted:light_scale": f"{self.light_scale:.6g} (--physical-light: the point "
+                                       f"lights times pi d0^2)"}
+               if self.light_scale is not None else {}),
         }
 

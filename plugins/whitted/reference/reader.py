@@ -340,8 +340,10 @@ class Reader:
         return Bitmap(image.image, filter_type, wrap_mode)
 
     def load_image(self, elem, filename, raw):
-        path = Path(filename)
-        path = path if path.is_absolute() else self.path.parent / path
+        # Found as Mitsuba's file resolver finds it: the <path> folders, the scene's, the current one.
+        path = self.scene_file.resolve(filename)
+        if path.is_dir():
+            self.fail(elem, f"texture file '{filename}' is a folder, not an image file")
         if not path.is_file():
             self.fail(elem, f"texture file '{path}' not found")
         try:  # raw: the stored values as they are, no sRGB decode
@@ -523,7 +525,7 @@ class Reader:
 
     # -- the file --
     def read(self) -> Scene:
-        scene_file = scenefile.read(self.path)
+        scene_file = self.scene_file = scenefile.read(self.path)  # its <include>s in place
         root = scene_file.root
         if not root.get("version").startswith("3."):
             self.fail(root, "the root must be <scene version=\"3.x.y\"> (Mitsuba 3 format)")
@@ -539,7 +541,7 @@ class Reader:
                 self.bsdf(c)
             elif c.tag == "texture":
                 self.texture(c)
-            elif c.tag not in ("integrator", "sensor", "shape", "emitter"):
+            elif c.tag not in ("integrator", "sensor", "shape", "emitter", "path"):
                 self.fail(c, "unsupported top-level element")
         if len(integrators) != 1 or len(sensors) != 1:
             self.fail(root, "needs exactly one <integrator type=\"whitted\"> and one <sensor>")

@@ -1,0 +1,249 @@
+"""Ctrl-C at any moment of a command: exit status 130, one line, and every output folder as it was.
+
+A command's files go into place together when its work is done (`whitted.files`); a Ctrl-C
+before that leaves nothing, temporary or final, and one that comes after it is too late: the
+command ends as it would have (exit 0, its files, its lines). Either way the exit status says
+which happened, and nothing crashes.
+
+The moments are reached two ways. WHITTED_TEST_INTERRUPT=MOMENT[+SECONDS] makes the command send
+itself a SIGINT at a named moment (start, load, render, write, commit), or that many seconds
+later from a timer thread, to land inside what follows (the imports of Mitsuba, its loader, the
+compilation of a kernel never compiled before, an encoder). And, as a user does it, SIGINT from
+outside at delays spread over a whole run, as many times as it took the old crash to show
+(segfaults in about 4 of 14 such runs).
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import SCENES
+
+BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
+
+
+def cold_scene(folder: Path, name: str = "cold.xml") -> Path:
+    """The brief's scene with an ambient term no kernel was compiled for yet (it is a literal of
+    the kernel): its render compiles for about half a second, a moment Ctrl-C can land in."""
+    value = f"0.2{random.randrange(10 ** 8):08d}"
+    text = BRIEF.replace('<rgb name="ambient" value="0.2"/>', f'<rgb name="ambient" value="{value}"/>')
+    assert text != BRIEF
+    path = folder / name
+    path.write_text(text)
+    return path
+
+
+def run(*args, cwd, moment=None, timeout=120):
+    env = dict(os.environ)
+    env.pop("WHITTED_TEST_INTERRUPT", None)
+    if moment is not None:
+        env["WHITTED_TEST_INTERRUPT"] = moment
+    return subprocess.run([sys.executable, "-m", "whitted.cli", *map(str, args)], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def files_under(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*")) if folder.exists() else []
+
+
+def assert_interrupted(result, out: Path, before: list[str]):
+    """Exit 130, the one line, and the folder as it was (no temporary either)."""
+    assert result.returncode == 130, (result.returncode, result.stderr[-2000:])
+    assert result.stderr.strip().splitlines() == ["whitted: interrupted"], result.stderr[-2000:]
+    assert files_under(out) == before
+
+
+def assert_complete(result, out: Path, names: list[str]):
+    """Exit 0, no line on stderr, and exactly the complete files."""
+    from whitted.images import read_exr
+
+    assert result.returncode == 0, (result.returncode, result.stderr[-2000:])
+    assert result.stderr == ""
+    assert files_under(out) == sorted(names)
+    for name in names:
+        if name.endswith(".exr"):
+            assert read_exr(out / name).shape[2] == 3
+
+
+@pytest.mark.parametrize("moment", [
+    "start",         # the first line of main: before the arguments are read
+    "start+0.15",    # inside the imports of Dr.Jit and Mitsuba (once an abort at exit)
+    "load",          # before Mitsuba's loader
+    "load+0.01",     # inside it: our plugins' constructors run Python
+    "render",        # before the render call
+    "render+0.1",    # inside it: the kernel of a new ambient term compiling
+    "render+0.35",   # inside it: compiling or tracing
+    "write",         # the temporaries made, the encoders about to start
+    "write+0.003",   # inside the encoders, on their threads
+])
+def test_ctrl_c_at_a_moment_of_a_render_is_exit_130_one_line_and_no_file(moment, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "x.png").write_bytes(b"an older png")  # what was there stays as it was
+    scene = cold_scene(tmp_path)
+    result = run("render", scene, "--size", "96x96", "--aa", "3", "-o", out / "x.exr", cwd=tmp_path,
+                 moment=moment)
+    assert_interrupted(result, out, ["x.png"])
+    assert (out / "x.png").read_bytes() == b"an older png"
+
+
+def test_ctrl_c_in_the_default_output_folder_removes_the_folder_it_made(tmp_path):
+    scene = cold_scene(tmp_path)
+    result = run("render", scene, "--size", "16x16", cwd=tmp_path, moment="write")
+    assert_interrupted(result, tmp_path / "out", [])
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("repeat", range(6))
+def test_ctrl_c_once_the_files_are_in_place_is_too_late_and_the_render_ends_as_usual(repeat, tmp_path):
+    """SIGINT while the files are renamed into place: ignored; exit 0, both files, the lines.
+    (Six times: after a render is where the lost SIGINT handler crashed the process.)"""
+    out = tmp_path / "out"
+    out.mkdir()
+    result = run("render", SCENES / "brief.xml", "--size", "24x24", "-o", out / "x.exr", cwd=tmp_path,
+                 moment="commit")
+    assert_complete(result, out, ["x.exr", "x.png"])
+    assert result.stdout.strip().splitlines()[-1].startswith("24x24, 4 spp")
+
+
+@pytest.mark.parametrize("repeat", range(6))
+def test_ctrl_c_while_writing_after_a_render_is_exit_130_and_no_file(repeat, tmp_path):
+    """SIGINT after the render, in the encoders' time: no file, no temporary, no crash."""
+    out = tmp_path / "out"
+    out.mkdir()
+    result = run("render", SCENES / "brief.xml", "--size", "64x64", "-o", out / "x.exr",
+                 cwd=tmp_path, moment=f"write+{0.001 * repeat}")
+    assert_interrupted(result, out, [])
+
+
+def test_ctrl_c_at_any_moment_from_outside_never_crashes_and_is_all_or_nothing(tmp_path):
+    """The issue's loop: SIGINT from outside at 16 delays spread over a whole render (start-up,
+    loading, compiling, rendering, writing, exiting), one thread so that the render is long.
+    Each ends interrupted (130, one line, no file) or complete (0, both files, no stderr)."""
+    scene = cold_scene(tmp_path)  # compiled once, by the run that measures the length of a run
+    started = time.perf_counter()
+    first = run("render", scene, "--size", "128x128", "--aa", "6", "-t", "1", "-o", tmp_path / "t.exr",
+                cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    length = time.perf_counter() - started
+    outcomes = []
+    for k in range(16):
+        delay = 0.1 + (length + 0.1) * k / 15  # from 0.1 s: Python's own start-up is Python's
+        out = tmp_path / f"run{k}"
+        out.mkdir()
+        process = subprocess.Popen([sys.executable, "-m", "whitted.cli", "render", str(scene), "--size",
+                                    "128x128", "--aa", "6", "-t", "1", "-o", str(out / "x.exr")],
+                                   cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   env={k: v for k, v in os.environ.items() if k != "WHITTED_TEST_INTERRUPT"})
+        time.sleep(delay)
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+        stdout, stderr = process.communicate(timeout=120)
+        result = subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+        if result.returncode == 130:
+            assert_interrupted(result, out, [])
+        else:
+            assert_complete(result, out, ["x.exr", "x.png"])
+        outcomes.append(result.returncode)
+    assert 130 in outcomes, outcomes  # the delays reached into the run, not only past its end
+
+
+def test_ctrl_c_in_stages_leaves_no_stage_image_no_sheet_and_no_folder(tmp_path):
+    scenes = tmp_path / "stages"
+    scenes.mkdir()
+    for name in ("02_diffuse.xml", "04_shadows.xml"):
+        (scenes / name).write_text((SCENES / "stages" / name).read_text())
+    for moment in ("start", "render", "write", "write+0.003"):
+        out = tmp_path / f"sheet_{moment}"
+        result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path,
+                     moment=moment)
+        assert_interrupted(result, out, [])
+        assert not out.exists()
+
+
+def test_stages_interrupted_after_the_commit_writes_every_stage_and_the_sheet(tmp_path):
+    scenes = tmp_path / "stages"
+    scenes.mkdir()
+    for name in ("02_diffuse.xml", "04_shadows.xml"):
+        (scenes / name).write_text((SCENES / "stages" / name).read_text())
+    out = tmp_path / "sheet"
+    result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path,
+                 moment="commit")
+    assert result.returncode == 0 and result.stderr == "", result.stderr
+    assert files_under(out) == ["02_diffuse.exr", "02_diffuse.png", "04_shadows.exr", "04_shadows.png",
+                                "stages.png"]
+
+
+SIGINT_AFTER_RENDER = """
+import os, signal, sys, time
+import mitsuba as mi
+import whitted
+whitted.register("llvm_ad_rgb")
+from whitted.loading import load_scene
+scene = load_scene(sys.argv[1], {"width": 8, "height": 8})
+for _ in range(3):
+    mi.render(scene)
+try:
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(10)
+    print("no KeyboardInterrupt")
+except KeyboardInterrupt:
+    print("KeyboardInterrupt")
+"""
+
+
+def test_a_sigint_after_a_whitted_render_in_python_raises_keyboard_interrupt(tmp_path):
+    """After mi.render with the whitted integrator, Python's SIGINT handler is Python's again:
+    Ctrl-C raises KeyboardInterrupt (before the fix it was swallowed, or crashed the process)."""
+    result = subprocess.run([sys.executable, "-c", SIGINT_AFTER_RENDER, str(SCENES / "brief.xml")],
+                            capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stdout.strip() == "KeyboardInterrupt"
+
+
+def test_a_held_interrupt_is_raised_when_the_block_ends():
+    """`held_interrupts` in Python: the SIGINT inside the block is raised at its end, not in it."""
+    from whitted.files import held_interrupts
+
+    reached = []
+    with pytest.raises(KeyboardInterrupt):
+        with held_interrupts():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            reached.append("end of the block")
+    assert reached == ["end of the block"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_a_command_that_stops_before_its_commit_leaves_none_of_its_files(tmp_path):
+    """`all_or_nothing`: a file written whole is still held until the commit; an interruption
+    after the first of two renders leaves neither (nor the folder the command made)."""
+    from whitted.files import all_or_nothing, make_folder, write_whole
+
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        with all_or_nothing():
+            make_folder(out)
+            write_whole({out / "first.exr": lambda temp: temp.write_text("first")})
+            assert not (out / "first.exr").exists() and len(list(out.iterdir())) == 1  # its temporary
+            raise KeyboardInterrupt  # as a Ctrl-C during the second render
+    assert not out.exists()
+
+
+def test_a_command_that_commits_puts_every_file_in_place(tmp_path):
+    from whitted.files import all_or_nothing, commit, write_whole
+
+    with all_or_nothing():
+        write_whole({tmp_path / "a.txt": lambda temp: temp.write_text("a")})
+        write_whole({tmp_path / "b.txt": lambda temp: temp.write_text("b")})
+        assert commit() == [tmp_path / "a.txt", tmp_path / "b.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
+    assert (tmp_path / "b.txt").read_text() == "b"
