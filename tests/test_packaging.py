@@ -1,0 +1,76 @@
+"""The package as installed, not only as cloned: its packages, and its scenes from any directory.
+
+- pyproject.toml lists the packages explicitly (the shipped scenes, scenes/, are mapped onto
+  ``whitted.scenes``, which setuptools' discovery would not find): the list is the tree's, every
+  folder of plugins/whitted with an __init__.py, and nothing else.
+- A wheel built from the tree and installed (not editable) into a folder of its own, run with
+  the test environment's Mitsuba from another directory: ``whitted stages`` renders the shipped
+  stages, ``whitted render brief`` the shipped brief, and the shipped scenes are the installed
+  copy's, not the source tree's.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_the_packages_listed_in_pyproject_are_the_trees():
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    tree = {".".join(path.parent.relative_to(ROOT / "plugins").parts)
+            for path in (ROOT / "plugins" / "whitted").rglob("__init__.py")}
+    assert set(config["packages"]) == tree | {"whitted.scenes"}
+    assert config["package-dir"]["whitted.scenes"] == "scenes"
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(site folder with whitted installed from a wheel, a working folder outside the tree)."""
+    base = tmp_path_factory.mktemp("installed")
+    wheels, site, elsewhere = base / "wheels", base / "site", base / "elsewhere"
+    elsewhere.mkdir()
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", str(ROOT), "-w", str(wheels)],
+                   check=True, capture_output=True, cwd=base)
+    (wheel,) = wheels.glob("whitted_mitsuba-*.whl")
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(site), str(wheel)],
+                   check=True, capture_output=True, cwd=base)
+    return site, elsewhere
+
+
+def run_installed(installed, *args):
+    site, elsewhere = installed
+    env = dict(os.environ, PYTHONPATH=str(site))
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=elsewhere, env=env,
+                          timeout=300)
+
+
+def test_the_installed_package_finds_its_own_shipped_scenes(installed):
+    result = run_installed(installed, "-c", "import whitted, whitted.shipped as s; print(whitted.__file__); "
+                                            "print(s.folder()); print(len(s.names()))")
+    assert result.returncode == 0, result.stderr
+    package, scenes, count = result.stdout.split()
+    site = str(installed[0])
+    assert package.startswith(site) and scenes.startswith(site), result.stdout
+    assert int(count) == len(list((ROOT / "scenes").rglob("*.xml")))
+    assert (Path(scenes) / "textures" / "floor.png").is_file()
+
+
+def test_an_installed_whitted_renders_the_stages_from_any_directory(installed):
+    out = installed[1] / "stages_out"
+    result = run_installed(installed, "-m", "whitted.cli", "stages", "--size", "8x8", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    assert (out / "stages.png").is_file() and len(list(out.glob("[0-9][0-9]_*.png"))) == 13
+
+
+def test_an_installed_whitted_renders_a_shipped_scene_by_its_name(installed):
+    out = installed[1] / "brief.exr"
+    result = run_installed(installed, "-m", "whitted.cli", "render", "brief", "--size", "8x8", "-o", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.is_file() and out.with_suffix(".png").is_file()
