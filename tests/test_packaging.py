@@ -3,10 +3,11 @@
 - pyproject.toml lists the packages explicitly (the shipped scenes, scenes/, are mapped onto
   ``whitted.scenes``, which setuptools' discovery would not find): the list is the tree's, every
   folder of plugins/whitted with an __init__.py, and nothing else.
-- A wheel built from the tree and installed (not editable) into a folder of its own, run with
-  the test environment's Mitsuba from another directory: ``whitted stages`` renders the shipped
-  stages, ``whitted render brief`` the shipped brief, and the shipped scenes are the installed
-  copy's, not the source tree's.
+- A wheel built from the tree and installed (not editable) into a fresh virtual environment whose
+  other packages are the test environment's (a .pth file: nothing is downloaded), its ``whitted``
+  command run from another directory: ``whitted stages`` renders the shipped stages, ``whitted
+  render brief`` the shipped brief, and the shipped scenes are the installed copy's, not the
+  source tree's.
 """
 
 from __future__ import annotations
@@ -32,23 +33,30 @@ def test_the_packages_listed_in_pyproject_are_the_trees():
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
-    """(site folder with whitted installed from a wheel, a working folder outside the tree)."""
+    """(the fresh environment's bin folder, a working folder outside the tree)."""
+    import sysconfig
+
     base = tmp_path_factory.mktemp("installed")
-    wheels, site, elsewhere = base / "wheels", base / "site", base / "elsewhere"
+    wheels, venv, elsewhere = base / "wheels", base / "venv", base / "elsewhere"
     elsewhere.mkdir()
     subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", str(ROOT), "-w", str(wheels)],
                    check=True, capture_output=True, cwd=base)
     (wheel,) = wheels.glob("whitted_mitsuba-*.whl")
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(site), str(wheel)],
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, capture_output=True)
+    python = venv / "bin" / "python"
+    packages = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+                              check=True, capture_output=True, text=True).stdout.strip()
+    ours = sysconfig.get_path("purelib")  # Mitsuba, Dr.Jit, numpy, ... of the test environment
+    Path(packages, "test_environment.pth").write_text(ours + "\n")
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps", str(wheel)],
                    check=True, capture_output=True, cwd=base)
-    return site, elsewhere
+    return venv / "bin", elsewhere
 
 
-def run_installed(installed, *args):
-    site, elsewhere = installed
-    env = dict(os.environ, PYTHONPATH=str(site))
-    return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=elsewhere, env=env,
-                          timeout=300)
+def run_installed(installed, *args, program="python"):
+    bin_folder, elsewhere = installed
+    return subprocess.run([str(bin_folder / program), *args], capture_output=True, text=True, cwd=elsewhere,
+                          timeout=300, env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
 
 
 def test_the_installed_package_finds_its_own_shipped_scenes(installed):
@@ -56,21 +64,21 @@ def test_the_installed_package_finds_its_own_shipped_scenes(installed):
                                             "print(s.folder()); print(len(s.names()))")
     assert result.returncode == 0, result.stderr
     package, scenes, count = result.stdout.split()
-    site = str(installed[0])
-    assert package.startswith(site) and scenes.startswith(site), result.stdout
+    venv = str(installed[0].parent)
+    assert package.startswith(venv) and scenes.startswith(venv), result.stdout
     assert int(count) == len(list((ROOT / "scenes").rglob("*.xml")))
     assert (Path(scenes) / "textures" / "floor.png").is_file()
 
 
 def test_an_installed_whitted_renders_the_stages_from_any_directory(installed):
     out = installed[1] / "stages_out"
-    result = run_installed(installed, "-m", "whitted.cli", "stages", "--size", "8x8", "--out", str(out))
+    result = run_installed(installed, "stages", "--size", "8x8", "--out", str(out), program="whitted")
     assert result.returncode == 0, result.stderr
     assert (out / "stages.png").is_file() and len(list(out.glob("[0-9][0-9]_*.png"))) == 13
 
 
 def test_an_installed_whitted_renders_a_shipped_scene_by_its_name(installed):
     out = installed[1] / "brief.exr"
-    result = run_installed(installed, "-m", "whitted.cli", "render", "brief", "--size", "8x8", "-o", str(out))
+    result = run_installed(installed, "render", "brief", "--size", "8x8", "-o", str(out), program="whitted")
     assert result.returncode == 0, result.stderr
     assert out.is_file() and out.with_suffix(".png").is_file()
