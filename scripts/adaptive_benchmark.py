@@ -40,7 +40,7 @@ THRESHOLDS = {  # a subset of the study's sweeps: the thresholds that matter at 
 
 def plan(width: int, height: int, max_depth: int):
     """(knob, value, Setting) of every run, as the study makes them."""
-    from whitted.study.plan import Setting, settings_of
+    from whitted.tools.study.plan import Setting, settings_of
 
     base = Setting(1, max_depth, 0.0, width, height)
     chosen = [(knob, value, setting) for knob, value, setting in settings_of(base)
@@ -54,14 +54,13 @@ def per_ray_ns(passes) -> str:
 
 
 def benchmark(scene_path: Path, width: int, height: int, repeat: int) -> None:
-    from whitted import supersampling
-    from whitted.loading import load_scene
-    from whitted.study.plan import TRUTH, Setting
-    from whitted.study.report import against_uniform, pareto, verdict_lines
-    from whitted.study.runs import Renderer
+    from whitted import load_file
+    from whitted.tools.study.plan import TRUTH, Setting
+    from whitted.tools.study.report import against_uniform, pareto, verdict_lines
+    from whitted.tools.study.runs import TimedRenders
 
-    scene = load_scene(scene_path)
-    renderer = Renderer(scene)
+    scene = load_file(scene_path)
+    renderer = TimedRenders(scene)
     max_depth = renderer.integrator.max_depth
     start = time.perf_counter()
     truth = renderer.render(Setting(TRUTH["n"], TRUTH["max_depth"], 0.0, width, height))[0]
@@ -106,17 +105,18 @@ def benchmark(scene_path: Path, width: int, height: int, repeat: int) -> None:
 def refined_pass_cost(scene, renderer, best: dict, width: int, height: int) -> None:
     """Uniform 4 x 4 on the pixels that the neighbour test refines: their rays cost what the
     refined rays cost, so the difference is the pixels', not the launch's."""
-    from whitted import supersampling
-    from whitted.study.runs import tracing_passes
-    from whitted.timing import kernel_history
+    from whitted.render.timing import kernel_history
+    from whitted.sampling.adaptive import refine_mask
+    from whitted.sampling.camera_rays import camera_rays_for, render_pixels, render_uniform
+    from whitted.tools.study.runs import tracing_passes
 
     threshold = best["value"] if best["knob"] in ("adaptive", "recursive", "footprint") else 0.03
-    first = supersampling.render_uniform(scene, 1, width, height)
-    ry, rx = np.nonzero(supersampling.refine_mask(first, threshold))
-    rays = supersampling.prepared(scene, 4, width=width, height=height)
-    supersampling.render_pixels(rays, rx, ry, 4)  # compile
+    first = render_uniform(scene, 1, width, height).image
+    ry, rx = np.nonzero(refine_mask(first, threshold))
+    rays = camera_rays_for(scene, width=width, height=height)
+    render_pixels(rays, rx, ry, 4)  # compile
     with kernel_history() as history:
-        supersampling.render_pixels(rays, rx, ry, 4)
+        render_pixels(rays, rx, ry, 4)
     print(f"Uniform 4x4 on the {len(rx)} pixels the neighbour test refines at T = {threshold:g}: "
           f"{per_ray_ns(tracing_passes(history.kernels))}.")
 

@@ -49,7 +49,7 @@ def figure(panels: list, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from whitted.images import linear_to_srgb
+    from whitted.images.colour import linear_to_srgb
 
     (ours, our_title), (theirs, their_title) = panels
     difference = (theirs - ours) @ np.array([0.2126, 0.7152, 0.0722])  # luminance (linear)

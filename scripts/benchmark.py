@@ -30,7 +30,7 @@ def whitted(args: list[str], home: str, out: Path) -> dict:
     """Run ``whitted render`` in a fresh process; its wall time and statistics."""
     env = {**os.environ, "HOME": home}
     start = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "whitted.cli", "render", *args, "-o", str(out)],
+    result = subprocess.run([sys.executable, "-m", "whitted", "render", *args, "-o", str(out)],
                             capture_output=True, text=True, env=env, cwd=ROOT)
     wall = time.perf_counter() - start
     if result.returncode != 0:
@@ -56,7 +56,7 @@ def stages(size: str) -> None:
 
 
 def engines(size: str) -> None:
-    from whitted.compare import compare_files
+    from whitted.tools.compare import compare_files
 
     print("| scene | mitsuba s (process) | reference s (process) | FLIP | ΔE2000 mean | p99 | "
           "mean abs | max abs | px > 0.01 |")

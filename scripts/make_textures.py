@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from whitted.images import encode_exr, write_png
+from whitted.images.exr import encode_exr
+from whitted.images.png import write_png
 
 TEXTURES = Path(__file__).resolve().parent.parent / "scenes" / "textures"
 

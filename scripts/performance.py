@@ -54,11 +54,11 @@ import drjit as dr, mitsuba as mi
 import whitted
 whitted.register()
 mi.set_log_level(mi.LogLevel.Error)
-from whitted.loading import load_scene
-from whitted.timing import kernel_history
+from whitted import load_file
+from whitted.render.timing import kernel_history
 imported = time.perf_counter() - start
 task = json.loads(sys.argv[1])
-scene = load_scene(task["scene"], task.get("overrides"))
+scene = load_file(task["scene"], **task.get("overrides"))
 integrator = scene.integrator()
 for key, value in task.get("integrator", {}).items():
     setattr(integrator, key, value)
@@ -158,19 +158,20 @@ start = time.perf_counter()
 import mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
 mitsuba_s = time.perf_counter() - start
-import whitted, whitted.cli
-from whitted.images import save_render
+import whitted, whitted.tools.cli
+from whitted.images.save import save_render
 from whitted.render import render_file
 whitted.register()
 ours_s = time.perf_counter() - start - mitsuba_s
 scene, size, out = sys.argv[1:4]
 image, stats = render_file(scene, size=size, aa=2)
 t = time.perf_counter()
-from whitted.develop import srgb8
-srgb8(image)
+from whitted.images.colour import srgb8
+from whitted.render.develop import device_encoder
+srgb8(image, device_encoder())
 develop_s = time.perf_counter() - t
 t = time.perf_counter()
-save_render(out, image)
+save_render(out, image, encode=device_encoder())
 save_s = time.perf_counter() - t
 print(json.dumps({"mitsuba": mitsuba_s, "ours": ours_s, "load": stats.load_s,
                   "kernel": stats.compile_s + stats.render_s, "develop": develop_s, "save": save_s}))
@@ -181,7 +182,7 @@ def outside_the_kernel(size: int) -> None:
     print(f"\n## 2. Time outside the kernel: whitted render brief.xml --size {size}x{size} --aa 2\n")
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "brief.exr"
-        args = [sys.executable, "-m", "whitted.cli", "render", str(BRIEF), "--size", f"{size}x{size}",
+        args = [sys.executable, "-m", "whitted", "render", str(BRIEF), "--size", f"{size}x{size}",
                 "--aa", "2", "-o", str(out)]
         subprocess.run(args, capture_output=True, text=True)  # the kernel cache, warm
         walls = []
@@ -220,7 +221,7 @@ def at_scale(sizes: list[int]) -> None:
                     "r = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
                     "print(time.perf_counter() - t); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); "
                     "print(r.stdout); print(r.stderr, file=sys.stderr)")
-            args = [sys.executable, "-c", code, sys.executable, "-m", "whitted.cli", "render", str(BRIEF),
+            args = [sys.executable, "-c", code, sys.executable, "-m", "whitted", "render", str(BRIEF),
                     "--size", f"{size}x{size}", "--aa", "4", "-o", str(Path(folder) / "big.exr")]
             result = subprocess.run(args, capture_output=True, text=True)
             lines = result.stdout.splitlines()

@@ -5,6 +5,6 @@ Options: --size WxH, --variant V, --out DIR.
 """
 import sys
 
-from whitted.stages import run_stage
+from whitted.tools.cli import run_stage
 
 sys.exit(run_stage(__file__))

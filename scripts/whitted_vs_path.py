@@ -1,4 +1,4 @@
-"""What Whitted's model leaves out: a scene by `whitted` and by a path tracer (whitted.physical).
+"""What Whitted's model leaves out: a scene by `whitted` and by a path tracer (whitted.tools.physical).
 
     .venv/bin/python scripts/whitted_vs_path.py [SCENE] [--size 512x512] [--spp 1024]
                                                 [--integrator path] [--figure docs/whitted_vs_path.png]
@@ -27,7 +27,7 @@ def main() -> int:
     parser.add_argument("--figure", default=str(ROOT / "out" / "whitted_vs_path.png"))
     args = parser.parse_args()
 
-    from whitted.physical import compare_models, figure
+    from whitted.tools.physical import compare_models, figure
 
     results = compare_models(args.scene, size=args.size, spp=args.spp, integrator=args.integrator,
                              echo=lambda line: print(line, file=sys.stderr))

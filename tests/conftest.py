@@ -52,16 +52,16 @@ def render(path: Path, variant: str = "llvm_ad_rgb", **overrides):
     import mitsuba as mi
 
     import whitted
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     whitted.register(variant)
-    scene = load_scene(path, overrides)
+    scene = load_file(path, **(overrides or {}))
     return np.array(mi.render(scene), dtype=np.float64)[..., :3], scene
 
 
 def save_failure(name: str, **images) -> Path:
     """Save images (linear RGB arrays) as PNG + EXR under out/test-failures/<name>_<key>; returns the folder."""
-    from whitted.images import save_render
+    from whitted.images.save import save_render
 
     FAILURES.mkdir(parents=True, exist_ok=True)
     for key, image in images.items():
@@ -73,10 +73,10 @@ LARGEST_KERNEL = """
 import json, sys
 import drjit as dr, mitsuba as mi, whitted
 whitted.register("llvm_ad_rgb")
-from whitted.loading import load_scene
+from whitted import load_file
 overrides = json.loads(sys.argv[1])
 for path in sys.argv[2:]:
-    scene = load_scene(path, overrides)
+    scene = load_file(path, **(overrides or {}))
     dr.set_flag(dr.JitFlag.KernelHistory, True)
     dr.kernel_history()
     mi.render(scene)

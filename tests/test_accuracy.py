@@ -16,21 +16,21 @@ SIZE = 48
 
 def loaded(path=BRIEF, **overrides):
     import whitted
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     whitted.register("llvm_ad_rgb")
-    return load_scene(path, {"width": SIZE, "height": SIZE, **overrides})
+    return load_file(path, **{"width": SIZE, "height": SIZE, **overrides})
 
 
 # ---- Adaptive supersampling --------------------------------------------------------------------
 
 def test_adaptive_threshold_zero_is_uniform_n_by_n(llvm):
-    from whitted.supersampling import render_adaptive
+    from whitted.sampling.adaptive import render_adaptive
 
     for n in (2, 3):
         uniform, _ = render(BRIEF, width=SIZE, height=SIZE, spp=n * n)
         result = render_adaptive(loaded(), 0.0, n, SIZE, SIZE)
-        assert result.refined == SIZE * SIZE
+        assert result.refined_pixels == SIZE * SIZE
         # Same rays as mi.render's stratified sampler; only the order of the n*n additions differs
         # (measured <= 1.2e-7).
         worst = np.abs(result.image - uniform).max()
@@ -38,74 +38,74 @@ def test_adaptive_threshold_zero_is_uniform_n_by_n(llvm):
 
 
 def test_adaptive_threshold_above_every_difference_is_one_sample(llvm):
-    from whitted.supersampling import render_adaptive
+    from whitted.sampling.adaptive import render_adaptive
 
     single, _ = render(BRIEF, width=SIZE, height=SIZE, spp=1)
     for threshold in (1.0, float("inf")):  # sRGB differences lie in [0, 1]
         result = render_adaptive(loaded(), threshold, 4, SIZE, SIZE)
-        assert result.refined == 0
+        assert result.refined_pixels == 0
         assert np.array_equal(result.image, single.astype(np.float32)), \
             f"T={threshold}: max diff {np.abs(result.image - single).max()}"
 
 
 def test_adaptive_refines_only_where_neighbours_differ(llvm):
-    from whitted.supersampling import refine_mask, render_adaptive
+    from whitted.sampling.adaptive import refine_mask, render_adaptive
 
     single, _ = render(BRIEF, width=SIZE, height=SIZE, spp=1)
     uniform, _ = render(BRIEF, width=SIZE, height=SIZE, spp=16)
     threshold = 0.05
     result = render_adaptive(loaded(), threshold, 4, SIZE, SIZE)
     mask = refine_mask(single, threshold)
-    assert 0 < result.refined == mask.sum() < SIZE * SIZE
+    assert 0 < result.refined_pixels == mask.sum() < SIZE * SIZE
     assert np.abs(result.image[mask] - uniform[mask]).max() < 1e-6   # refined: the 4x4 mean
     assert np.array_equal(result.image[~mask], single[~mask].astype(np.float32))  # the rest: 1 ray
     # and the refined count is what the statistics line reports
     from whitted.render import render_file
 
     _, stats = render_file(BRIEF, size=f"{SIZE}x{SIZE}", adaptive=threshold, aa=4)
-    assert stats.refined == result.refined
-    assert f"refined {result.refined} of {SIZE * SIZE} pixels" in stats.line()
-    assert stats.rays["camera"] == SIZE * SIZE + 16 * result.refined
+    assert stats.refined_pixels == result.refined_pixels
+    assert f"refined {result.refined_pixels} of {SIZE * SIZE} pixels" in stats.line()
+    assert stats.rays["camera"] == SIZE * SIZE + 16 * result.refined_pixels
 
 
 def test_second_level_at_zero_is_uniform_2n_and_above_every_difference_is_off(llvm):
-    from whitted.supersampling import render_adaptive
+    from whitted.sampling.adaptive import render_adaptive
 
     one_level = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE)
     off = render_adaptive(loaded(), 0.05, 2, SIZE, SIZE, recurse=float("inf"))
     # The same rays; their mean is summed on the device without a second level and in numpy with
     # one (float32 rounding, measured <= 6e-8).
-    assert off.split == 0 and np.abs(off.image - one_level.image).max() < 1e-6
+    assert off.split_subcells == 0 and np.abs(off.image - one_level.image).max() < 1e-6
     # Every sub-cell split into 2 x 2: the 2n x 2n sub-cell centres, i.e. uniform 4 x 4.
     uniform, _ = render(BRIEF, width=SIZE, height=SIZE, spp=16)
     everywhere = render_adaptive(loaded(), 0.0, 2, SIZE, SIZE, recurse=0.0)
-    assert everywhere.split == SIZE * SIZE * 4
+    assert everywhere.split_subcells == SIZE * SIZE * 4
     assert np.abs(everywhere.image - uniform).max() < 1e-6
     # In between: some sub-cells split, and the image moves toward uniform 4 x 4.
     some = render_adaptive(loaded(), 0.0, 2, SIZE, SIZE, recurse=0.3)
-    assert 0 < some.split < SIZE * SIZE * 4
+    assert 0 < some.split_subcells < SIZE * SIZE * 4
     assert np.abs(some.image - uniform).mean() < np.abs(one_level.image - uniform).mean()
 
 
 def test_second_level_on_the_device_matches_the_scalar_numpy_path():
     """llvm splits sub-cells in Dr.Jit, scalar_rgb in numpy: the same rule, the same image."""
     import whitted
-    from whitted.loading import load_scene
-    from whitted.supersampling import render_adaptive
+    from whitted import load_file
+    from whitted.sampling.adaptive import render_adaptive
 
     side = 12
     results = {}
     for variant in ("scalar_rgb", "llvm_ad_rgb"):
         whitted.register(variant)
-        scene = load_scene(BRIEF, {"width": side, "height": side})
+        scene = load_file(BRIEF, **{"width": side, "height": side})
         results[variant] = render_adaptive(scene, 0.05, 2, side, side, recurse=0.1)
     scalar, llvm = results["scalar_rgb"], results["llvm_ad_rgb"]
-    assert 0 < llvm.split and (scalar.refined, scalar.split) == (llvm.refined, llvm.split)
+    assert 0 < llvm.split_subcells and (scalar.refined_pixels, scalar.split_subcells) == (llvm.refined_pixels, llvm.split_subcells)
     assert np.abs(scalar.image - llvm.image).max() < 1e-4  # the variants' float32 rounding
 
 
 def test_refine_mask_marks_both_sides_of_an_edge():
-    from whitted.supersampling import refine_mask
+    from whitted.sampling.adaptive import refine_mask
 
     image = np.zeros((5, 6, 3))
     image[:, 3:] = 0.5  # a vertical edge between columns 2 and 3
@@ -119,7 +119,7 @@ def test_refine_mask_marks_both_sides_of_an_edge():
 
 
 def test_adaptive_is_refused_with_bad_arguments(tmp_path):
-    from whitted.cli import main
+    from whitted.tools.cli import main
 
     out = tmp_path / "x.exr"
     for args in (["--adaptive", "-1"], ["--adaptive", "nan"], ["--adaptive", "0.1", "--spp", "4"],
@@ -167,7 +167,7 @@ def test_high_min_weight_drops_rays_and_changes_the_image(llvm, tmp_path):
 
 @pytest.fixture(scope="module")
 def small_study(tmp_path_factory):
-    from whitted import study
+    from whitted.tools import study
 
     out = tmp_path_factory.mktemp("study")
     report = study.run_study(SCENES / "stages" / "08_refraction.xml", size="24x24", out=out, repeat=1,
@@ -176,7 +176,7 @@ def small_study(tmp_path_factory):
 
 
 def test_study_writes_every_file_with_every_column(small_study):
-    from whitted import study
+    from whitted.tools import study
 
     out, report = small_study
     for name in ("study.json", "study.csv", "study.md", "study.png"):
@@ -210,7 +210,7 @@ def test_study_more_samples_mean_less_error(small_study):
 
 
 def test_study_refuses_a_size_of_another_shape(tmp_path):
-    from whitted.cli import main
+    from whitted.tools.cli import main
 
     assert main(["study", str(BRIEF), "--size", "64x32", "--out", str(tmp_path / "s")]) == 2
     assert main(["study", str(BRIEF), "--repeat", "0", "--out", str(tmp_path / "s")]) == 2
@@ -218,7 +218,7 @@ def test_study_refuses_a_size_of_another_shape(tmp_path):
 
 
 def test_pareto_front_keeps_only_unbeaten_runs():
-    from whitted.study import pareto
+    from whitted.tools.study import pareto
 
     rows = [{"time_s": 1, "flip": 0.5}, {"time_s": 2, "flip": 0.6}, {"time_s": 3, "flip": 0.1},
             {"time_s": 0.5, "flip": 0.9}, {"time_s": 4, "flip": None}]
@@ -226,7 +226,7 @@ def test_pareto_front_keeps_only_unbeaten_runs():
 
 
 def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study):
-    from whitted import study
+    from whitted.tools import study
 
     _, report = small_study
     physical = [row for row in report["runs"] if row["knob"] == "physical"]
@@ -269,8 +269,7 @@ def test_kernel_history_is_off_after_a_render_that_fails(llvm, monkeypatch):
 def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, monkeypatch):
     import mitsuba as mi
 
-    from whitted import supersampling
-    from whitted.physical import study_row
+    from whitted.tools import physical
 
     scene = loaded(SCENES / "stages" / "04_shadows.xml", width=16, height=16)
     params = mi.traverse(scene)
@@ -280,15 +279,15 @@ def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, mon
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(supersampling, "render_uniform", interrupted)
+    monkeypatch.setattr(physical, "render_uniform", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        study_row(scene, 16, 16, 4)
+        physical.study_row(scene, 16, 16, 4)
     assert np.array_equal(np.array(mi.traverse(scene)[key]), before)
     assert scene.integrator().falloff == "none" and scene.integrator().max_depth == 6
 
 
 def test_study_of_a_scene_without_a_light_leaves_out_the_physical_row(tmp_path):
-    from whitted import study
+    from whitted.tools import study
 
     report = study.run_study(SCENES / "stages" / "01_flat.xml", size="8x8", out=tmp_path, repeat=1,
                              variant="llvm_ad_rgb", check=False, show_progress=False)

@@ -1,10 +1,12 @@
 """The whitted integrator on any Mitsuba scene: every emitter, Mitsuba's BSDFs, the two units.
 
-- The brief's units are the default, and every image of scenes/ outside scenes/mitsuba/ is bit
-  for bit what it was before the integrator learnt any scene (the record in
-  tests/data/brief_units_images.json: SHA-256 of each scene's float32 image at 32 x 32,
-  llvm_ad_rgb, made with the integrator of commit 8291d69; a render that changes any bit of any
-  pixel fails, and the test is shown to fail on a changed scene).
+- The brief's units are the default, and every image of scenes/ outside scenes/mitsuba/ is what
+  it was before the integrator learnt any scene (the record in tests/data/brief_units_images.npz:
+  each scene's float32 image at 32 x 32, llvm_ad_rgb). The same machine renders them bit for bit;
+  another CPU may compile the kernels with other instructions (FMA contraction, AVX-512 or not),
+  which moves values by a few ulps and, where a ray grazes an edge, flips a few whole pixels. So a
+  scene changed when more than 0.5 % of its values differ from the record by more than 1e-5
+  (relative): a change of one part in a thousand in the ambient light is shown to fail.
 - Each kind of emitter, against its formula: point, spot and directional as delta lights in both
   units (the brief's: the intensity at any distance, kd I n.l; Mitsuba's: kd / pi I / d^2 n.l);
   an area light seen directly, in a mirror and hidden by hide_emitters; a constant environment.
@@ -18,7 +20,6 @@ tests/test_bsdf_branches.py; the hard cases of these parts: tests/test_mitsuba_h
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import subprocess
@@ -29,7 +30,8 @@ import pytest
 
 from conftest import ROOT, SCENES, largest_kernels, render, save_failure, scene_xml, write_scene
 
-RECORD = ROOT / "tests" / "data" / "brief_units_images.json"
+RECORD = ROOT / "tests" / "data" / "brief_units_images.npz"
+MOVED, MOVED_SHARE = 1e-5, 0.005   # a value moved (relative); the share of moved values that is a change
 PLANE = """<shape type="rectangle">
         <transform name="to_world"><scale value="50"/><translate z="-{distance}"/></transform>
         {bsdf}
@@ -41,8 +43,12 @@ def brief_scenes() -> list:
     return sorted(path for path in SCENES.rglob("*.xml") if "mitsuba" not in path.relative_to(SCENES).parts)
 
 
-def image_hash(image) -> str:
-    return hashlib.sha256(np.ascontiguousarray(image, dtype=np.float32).tobytes()).hexdigest()
+def moved_share(image, recorded) -> float:
+    """The share of the values of ``image`` that differ from ``recorded`` by more than MOVED."""
+    image = np.asarray(image, dtype=np.float32)
+    if image.shape != recorded.shape:
+        return 1.0
+    return float(np.mean(np.abs(image - recorded) > MOVED * np.maximum(1.0, np.abs(recorded))))
 
 
 def render_32(path):
@@ -55,26 +61,25 @@ def render_32(path):
 # ---- The brief's units: every shipped image as it was -----------------------------------------------
 
 @pytest.mark.filterwarnings("ignore:.*the scene has no light:RuntimeWarning")
-def test_every_scene_of_the_brief_renders_bit_for_bit_as_before(llvm):
-    record = json.loads(RECORD.read_text())
-    assert record["variant"] == "llvm_ad_rgb" and record["size"] == "32x32"
+def test_every_scene_of_the_brief_renders_as_recorded(llvm):
+    record = np.load(RECORD)
     names = [str(path.relative_to(SCENES)) for path in brief_scenes()]
-    assert sorted(record["images"]) == names, "a brief-units scene was added or removed: record it"
+    assert sorted(record.files) == names, "a brief-units scene was added or removed: record it"
     changed = []
     for path, name in zip(brief_scenes(), names):
         image = render_32(path)
-        if image_hash(image) != record["images"][name]:
+        if moved_share(image, record[name]) > MOVED_SHARE:
             changed.append(name)
             save_failure(name.replace("/", "_").removesuffix(".xml"), now=image)
     assert not changed, f"changed images: {changed}"
 
 
-def test_the_bit_for_bit_record_sees_a_change_of_one_part_in_a_thousand(tmp_path, llvm):
+def test_the_record_sees_a_change_of_one_part_in_a_thousand(tmp_path, llvm):
     text = (SCENES / "stages" / "04_shadows.xml").read_text()
     changed = write_scene(tmp_path, text.replace('<rgb name="ambient" value="0.2"/>',
                                                  '<rgb name="ambient" value="0.2002"/>'), "04_shadows.xml")
-    record = json.loads(RECORD.read_text())["images"]["stages/04_shadows.xml"]
-    assert image_hash(render_32(changed)) != record
+    record = np.load(RECORD)["stages/04_shadows.xml"]
+    assert moved_share(render_32(changed), record) > MOVED_SHARE
 
 
 # ---- Delta lights, in both units ---------------------------------------------------------------------
@@ -199,11 +204,11 @@ SPHERE = '<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{inside}
 def test_what_has_no_meaning_in_whitteds_model_is_refused_in_one_line(tmp_path, inside, words, llvm):
     """From Python, the way out in Python's words (tests/test_bad_input.py: the CLI's)."""
     from whitted.errors import WhittedError
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     path = write_scene(tmp_path, scene_xml(SPHERE.format(inside=inside)))
     with pytest.raises(WhittedError) as refusal:
-        load_scene(path)
+        load_file(path)
     message = str(refusal.value)
     assert "\n" not in message and str(path) in message
     assert all(word in message for word in words), message
@@ -211,25 +216,25 @@ def test_what_has_no_meaning_in_whitteds_model_is_refused_in_one_line(tmp_path, 
 
 def test_falloff_belongs_to_the_brief_units(tmp_path, llvm):
     from whitted.errors import WhittedError
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     integrator = '<string name="units" value="mitsuba"/><string name="falloff" value="none"/>'
     path = write_scene(tmp_path, scene_xml(SPHERE.format(inside="<bsdf type=\"diffuse\"/>"), integrator=integrator))
     with pytest.raises(WhittedError, match="falloff.*brief's units"):
-        load_scene(path)
+        load_file(path)
 
 
 # ---- Effects: the sections a scene calls for ---------------------------------------------------------
 
 def test_effects_of_a_scene_of_mitsubas_plugins_name_its_lights_and_lobes(tmp_path, llvm):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     body = (LAMP + '<emitter type="constant"><rgb name="radiance" value="0.1"/></emitter>'
             '<emitter type="point"><point name="position" x="0" y="1" z="0"/></emitter>'
             + SPHERE.format(inside='<bsdf type="roughplastic"/>')
             + '<shape type="sphere"><point name="center" x="1" y="0" z="-3"/><float name="radius" value="0.3"/>'
               '<bsdf type="mask"><bsdf type="dielectric"/></bsdf></shape>')
-    scene = load_scene(write_scene(tmp_path, scene_xml(body, integrator='<string name="units" value="mitsuba"/>')))
+    scene = load_file(write_scene(tmp_path, scene_xml(body, integrator='<string name="units" value="mitsuba"/>')))
     effects = scene.integrator().prepare(scene)
     assert (effects.lights, effects.delta_lights, effects.sampled_lights) == (3, 1, 2)
     assert effects.emitters_hit and effects.environment and effects.evaluated and not effects.phong
@@ -246,7 +251,7 @@ def test_a_scene_compiles_light_sampling_only_when_it_has_a_light_to_sample(tmp_
 
 
 def test_effects_command_prints_the_sections_as_json():
-    result = subprocess.run([sys.executable, "-m", "whitted.cli", "effects", "--json",
+    result = subprocess.run([sys.executable, "-m", "whitted", "effects", "--json",
                              str(SCENES / "stages" / "10_transparent.xml")], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     record = json.loads(result.stdout)

@@ -173,7 +173,7 @@ OPTION_CASES = [
 
 def run_cli(*args, cwd, env=None, timeout=60):
     started = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "whitted.cli", *args], cwd=cwd, capture_output=True, text=True,
+    result = subprocess.run([sys.executable, "-m", "whitted", *args], cwd=cwd, capture_output=True, text=True,
                             env=dict(os.environ, **(env or {})), timeout=timeout)
     return result, time.perf_counter() - started
 
@@ -263,7 +263,7 @@ def test_scene_without_a_light_renders_ambient_only_and_says_so(tmp_path):
     assert result.returncode == 0, result.stderr
     warnings = result.stderr.strip().splitlines()
     assert len(warnings) == 1 and "no light" in warnings[0] and "ambient" in warnings[0]
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     image = read_exr(tmp_path / "dark.exr")
     assert 0 < image.max() <= 0.2 * 0.9 + 1e-6  # ambient 0.2 x the brightest kd (0.9), nothing more
@@ -271,7 +271,7 @@ def test_scene_without_a_light_renders_ambient_only_and_says_so(tmp_path):
 
 def test_ctrl_c_during_a_render_exits_130_and_leaves_no_file(tmp_path):
     out = tmp_path / "big.exr"
-    process = subprocess.Popen([sys.executable, "-m", "whitted.cli", "render", str(SCENES / "brief.xml"), "-o",
+    process = subprocess.Popen([sys.executable, "-m", "whitted", "render", str(SCENES / "brief.xml"), "-o",
                                 str(out), "--size", "1600x1600", "--spp", "64", "--variant", "scalar_rgb"],
                                cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(4.0)  # past start-up and loading, into the (slow, scalar) render

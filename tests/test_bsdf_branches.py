@@ -451,14 +451,14 @@ def test_the_ambient_albedo_is_a_reflectance_at_most_one(name, llvm):
 
 def test_a_bumpmap_around_a_mask_is_refused_in_one_line(tmp_path, llvm):
     from whitted.errors import WhittedError
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     bsdf = (f'<bsdf type="bumpmap"><float name="scale" value="0.2"/><texture type="bitmap" name="height">'
             f'<string name="filename" value="{BUMPS}"/><boolean name="raw" value="true"/></texture>'
             f'<bsdf type="mask"><bsdf type="conductor"/></bsdf></bsdf>')
     path = write_scene(tmp_path, scene_xml(f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{bsdf}</shape>'))
     with pytest.raises(WhittedError) as refusal:
-        load_scene(path)
+        load_file(path)
     message = str(refusal.value)
     assert "\n" not in message and '<bsdf type="bumpmap">' in message and "mask" in message, message
 

@@ -178,7 +178,7 @@ def wrong_bsdfs(llvm):
     import drjit as dr
     import mitsuba as mi
 
-    from whitted.registry import plugin_class
+    from whitted.plugin.classes import plugin_class
 
     class PhongWithTheLobesNormalisation(plugin_class("phong")):
         def glossy_pdf(self, cos_alpha):  # (e + 2) / 2pi: the BRDF's constant, not the warp's

@@ -20,7 +20,7 @@ STAGE = SCENES / "stages" / "04_shadows.xml"
 
 
 def whitted(*args, cwd, env=None):
-    return subprocess.run([sys.executable, "-m", "whitted.cli", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], capture_output=True,
                           text=True, cwd=cwd, env=dict(os.environ, **(env or {})), timeout=300)
 
 
@@ -36,7 +36,7 @@ def test_define_sets_any_default_of_the_scene(tmp_path):
 
 
 def test_threads_option_renders_the_same_image(tmp_path):
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     one = whitted("render", STAGE, "--size", "16x16", "-t", "1", "-o", tmp_path / "one.exr", cwd=tmp_path)
     two = whitted("render", STAGE, "--size", "16x16", "-t", "2", "-o", tmp_path / "two.exr", cwd=tmp_path)
@@ -104,7 +104,7 @@ def test_aa_with_an_independent_sampler_says_what_it_renders(tmp_path):
 
 
 def test_exr_header_says_what_made_the_image(tmp_path):
-    from whitted.images import read_exr_header
+    from whitted.images.exr import read_exr_header
 
     result = whitted("render", STAGE, "--size", "8x8", "-o", tmp_path / "m.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
@@ -128,7 +128,7 @@ class Terminal(io.StringIO):
 
 
 def test_progress_in_a_log_is_plain_lines_without_carriage_returns():
-    from whitted.progress import Progress
+    from whitted.tools.progress import Progress
 
     log = io.StringIO()
     with Progress(3, "study", stream=log) as bar:
@@ -141,7 +141,7 @@ def test_progress_in_a_log_is_plain_lines_without_carriage_returns():
 
 
 def test_progress_in_a_log_leaves_out_quick_steps():
-    from whitted.progress import Progress
+    from whitted.tools.progress import Progress
 
     log = io.StringIO()
     with Progress(2, "render", stream=log, min_seconds=60) as bar:
@@ -151,7 +151,7 @@ def test_progress_in_a_log_leaves_out_quick_steps():
 
 
 def test_progress_on_a_terminal_is_a_bar():
-    from whitted.progress import Progress
+    from whitted.tools.progress import Progress
 
     terminal = Terminal()
     with Progress(4, "study", stream=terminal) as bar:
@@ -223,15 +223,16 @@ def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_w
     (6e-8), and an edge or a texel boundary on the floor turns that into up to 1e-3 in a few
     pixels (measured: 5.5e-4 at 1 spp, 2.2e-5 at 4; the camera rays' strips: 2.4e-7)."""
     import whitted.render as render
+    import whitted.render.strips as strips_module
 
     one, one_stats = render.render_file(SCENES / "brief.xml", size="40x30")
-    monkeypatch.setattr(render, "TILE_SAMPLES", 40 * 4 * 7)  # 7 rows of 40 pixels at 4 spp
+    monkeypatch.setattr(strips_module, "STRIP_RAYS", 40 * 4 * 7)  # 7 rows of 40 pixels at 4 spp
     if crop_windows:
-        monkeypatch.setattr(render, "at_sub_cell_centres", lambda sensor, spp: False)
+        monkeypatch.setattr(strips_module, "at_sub_cell_centres", lambda sensor, spp: False)
     else:  # the brief's stratified sampler without jitter and box filter: the camera rays' case
-        from whitted.loading import load_scene
+        from whitted import load_file
 
-        assert render.at_sub_cell_centres(load_scene(SCENES / "brief.xml").sensors()[0], 4)
+        assert strips_module.at_sub_cell_centres(load_file(SCENES / "brief.xml").sensors()[0], 4)
     lines = []
     strips, strip_stats = render.render_file(SCENES / "brief.xml", size="40x30",
                                              progress=lambda line, **_: lines.append(line))
@@ -260,12 +261,12 @@ def test_specialising_changes_the_kernel_not_the_image(llvm):
     import drjit as dr
     import mitsuba as mi
 
-    from whitted.loading import load_scene
-    from whitted.timing import kernel_history
+    from whitted import load_file
+    from whitted.render.timing import kernel_history
 
     images, ops = [], []
     for specialize in (True, False):
-        scene = load_scene(SCENES / "stages" / "04_shadows.xml", {"width": 24, "height": 24})
+        scene = load_file(SCENES / "stages" / "04_shadows.xml", **{"width": 24, "height": 24})
         scene.integrator().specialize = specialize
         with kernel_history() as history:
             images.append(np.array(mi.render(scene)))
@@ -275,13 +276,13 @@ def test_specialising_changes_the_kernel_not_the_image(llvm):
 
 
 def test_the_png_developed_on_the_device_is_colour_sciences_to_one_level(llvm):
-    from whitted.develop import srgb8
-    from whitted.images import to_png_bytes
+    from whitted.images.colour import srgb8, to_srgb8
+    from whitted.render.develop import device_encoder
 
     rng = np.random.default_rng(7)
     linear = rng.random((64, 48, 3), dtype=np.float32) ** 3
     linear[0, 0] = [np.nan, np.inf, -1.0]
-    device, reference = srgb8(linear).astype(int), to_png_bytes(linear).astype(int)
+    device, reference = srgb8(linear, device_encoder()).astype(int), to_srgb8(linear).astype(int)
     assert np.abs(device - reference).max() <= 1 and np.mean(device == reference) > 0.999
     assert list(device[0, 0]) == [0, 255, 0]
 
@@ -291,7 +292,7 @@ def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path, buffered):
     """`whitted compare A B | head`: when the reader has gone, the report has nowhere to go; the
     command stops without a traceback (from a print, or from the flush at exit when stdout is
     buffered), with the status a shell gives a process ended by SIGPIPE."""
-    from whitted.images import encode_exr
+    from whitted.images.exr import encode_exr
 
     rng = np.random.default_rng(3)
     for name in ("a", "b"):
@@ -300,7 +301,7 @@ def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path, buffered):
     if not buffered:
         env["PYTHONUNBUFFERED"] = "1"
     # `true` exits at once, long before Python has started: every write finds the pipe closed.
-    command = f"{sys.executable} -m whitted.cli compare a.exr b.exr | true; echo status ${{PIPESTATUS[0]}} >&2"
+    command = f"{sys.executable} -m whitted compare a.exr b.exr | true; echo status ${{PIPESTATUS[0]}} >&2"
     result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, cwd=tmp_path,
                             env=env, timeout=300)
     assert "Traceback" not in result.stderr and "Exception ignored" not in result.stderr, result.stderr
@@ -315,13 +316,14 @@ def test_ctrl_c_inside_a_drjit_loop_is_an_interruption_not_a_failure(llvm, monke
     import mitsuba as mi
 
     import whitted.render as render
+    import whitted.render.strategies as strategies
 
     def interrupted(*args, **kwargs):
         def body(i):
             raise KeyboardInterrupt
         dr.while_loop((mi.UInt32(0),), lambda i: i < 3, body, mode="evaluated")
 
-    monkeypatch.setattr(render, "render_in_strips", interrupted)
+    monkeypatch.setattr(strategies, "render_in_strips", interrupted)
     with pytest.raises(KeyboardInterrupt):
         render.render_file(SCENES / "brief.xml", size="8x8")
 
@@ -368,17 +370,17 @@ def test_an_aov_integrator_with_a_nested_one_writes_rgb_to_the_png_and_every_cha
     result = whitted("render", scene, "--size", "12x12", "-o", tmp_path / "a.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert exr_channel_names(tmp_path / "a.exr") == {"R", "G", "B", "dd.y.T", "nn.X", "nn.Y", "nn.Z"}
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     rgb = read_exr(tmp_path / "a.exr")
     png = read_png(tmp_path / "a.png").astype(int)
-    from whitted.images import to_png_bytes
+    from whitted.images.colour import to_srgb8
 
-    assert np.abs(png - to_png_bytes(rgb).astype(int)).max() <= 1  # the PNG is the EXR's RGB
+    assert np.abs(png - to_srgb8(rgb).astype(int)).max() <= 1  # the PNG is the EXR's RGB
 
 
 def read_png(path):
-    from whitted.images import read_png as read
+    from whitted.images.png import read_png as read
 
     return read(path)
 
@@ -386,7 +388,7 @@ def read_png(path):
 # ---- The brief's light under a stock integrator ----------------------------------------------------
 
 def test_a_stock_integrator_on_the_briefs_point_light_says_why_it_is_dark(tmp_path):
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     result = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
                      "-o", tmp_path / "p.exr", cwd=tmp_path)
@@ -401,7 +403,7 @@ def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(
     """The point light times pi d0^2: path's image of the brief is then as bright as whitted's
     where the camera looks, within a factor 1.5 on the mean (path adds indirect light, whitted an
     ambient term; measured 0.90 at 16x16). The EXR says the factor."""
-    from whitted.images import read_exr, read_exr_header
+    from whitted.images.exr import read_exr, read_exr_header
 
     brief = whitted("render", SCENES / "brief.xml", "--size", "16x16", "-o", tmp_path / "w.exr", cwd=tmp_path)
     path = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",

@@ -1,4 +1,4 @@
-"""Tests of whitted.compare: the metrics, the files it reads, the `compare` command and its heat map."""
+"""Tests of whitted.tools.compare: the metrics, the files it reads, the `compare` command and its heat map."""
 
 from __future__ import annotations
 
@@ -13,11 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from whitted.cli import command_compare as run
-from whitted.cli import parser
-from whitted.compare import METRICS, compare_files, compare_images
+from whitted.tools.cli import command_compare as run
+from whitted.tools.cli import parser
+from whitted.tools.compare import METRICS, compare_files, compare_images
 from whitted.errors import WhittedError
-from whitted.images import encode_exr, read_png
+from whitted.images.exr import encode_exr
+from whitted.images.png import read_png
 
 PLUGINS = Path(__file__).resolve().parents[1] / "plugins"
 
@@ -230,7 +231,7 @@ def test_map_is_a_png_and_no_temporary_is_left(tmp_path, capsys):
 
 
 def test_map_write_failure_leaves_nothing(tmp_path, monkeypatch):
-    import whitted.files as files
+    import whitted.images.atomic as files
 
     a = exr(tmp_path, "a.exr", gradient())
     out = tmp_path / "maps"
@@ -251,7 +252,7 @@ def test_the_command_in_a_fresh_process(tmp_path):
     changed = gradient()
     changed[4:8, 4:8] = 0.9
     b = exr(tmp_path, "b.exr", changed)
-    code = "import sys\nfrom whitted.cli import main\nsys.exit(main(sys.argv[1:]))\n"
+    code = "import sys\nfrom whitted.tools.cli import main\nsys.exit(main(sys.argv[1:]))\n"
     env = dict(os.environ, PYTHONPATH=str(PLUGINS))
     differ = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(b), "--max-flip", "0", "--json"],
                             capture_output=True, text=True, env=env, timeout=120)
@@ -273,7 +274,7 @@ def test_a_truncated_exr_is_one_line_and_no_noise_from_openexr(cut, tmp_path):
     data = a.read_bytes()
     cut_file = tmp_path / "cut.exr"
     cut_file.write_bytes(data[:int(len(data) * cut)])
-    code = "import sys\nfrom whitted.cli import main\nsys.exit(main(sys.argv[1:]))\n"
+    code = "import sys\nfrom whitted.tools.cli import main\nsys.exit(main(sys.argv[1:]))\n"
     result = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(cut_file)], capture_output=True,
                             text=True, env=dict(os.environ, PYTHONPATH=str(PLUGINS)), timeout=120)
     assert result.returncode == 2

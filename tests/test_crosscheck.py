@@ -2,7 +2,7 @@
 
 - Every scene under scenes/ (scenes/**/*.xml, so new hard cases join by themselves) is rendered at
   64x64 (the scene's spp) by the Mitsuba plugins (llvm_ad_rgb, float32) and by the numpy reference
-  (float64) and compared with `whitted.compare.compare_images`, within the tolerances below. The ray
+  (float64) and compared with `whitted.tools.compare.compare_images`, within the tolerances below. The ray
   counts of each kind agree too. The scenes of Mitsuba's own plugins (scenes/mitsuba/: area lights,
   environments, microfacets, mask, ...) the reference does not model: it refuses each in one line
   naming the file and an element, and they are checked against Mitsuba's own integrators instead
@@ -26,8 +26,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from whitted.compare import compare_images, write_heat_map
-from whitted.images import read_texture, save_render
+from whitted.tools.compare import compare_images, write_heat_map
+from whitted.images.textures import read_texture
+from whitted.images.save import save_render
 from whitted.render import render_file
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -144,7 +144,7 @@ def test_checker3d_scale_and_axes(llvm):
 def test_spheremap_uv_is_the_brief_asin_formula_and_finite(n, st, llvm):
     import mitsuba as mi
 
-    from whitted.registry import plugin_class
+    from whitted.plugin.classes import plugin_class
 
     uv = plugin_class("spheremap").uv(mi.Vector3f(*n))
     assert math.isfinite(uv.x[0]) and math.isfinite(uv.y[0])
@@ -212,12 +212,12 @@ def test_clear_glass_casts_a_faint_shadow(tmp_path, llvm):
 
 
 def test_scene_without_glass_or_passthrough_compiles_no_such_code(tmp_path, llvm):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     mirror = (SCENES / "stages" / "07_mirror_sphere.xml").read_text()
     tinted = mirror.replace('value="opaque"', 'value="tinted"').replace("../textures/", str(SCENES / "textures") + "/")
     path = write_scene(tmp_path, tinted)
-    scene = load_scene(path)
+    scene = load_file(path)
     effects = scene.integrator().prepare(scene)
     assert not (effects.refraction or effects.passthrough or effects.tinted_shadows)
     # Asking for tinted shadows changes nothing when nothing can tint them: the same kernel.
@@ -228,8 +228,8 @@ def test_scene_without_glass_or_passthrough_compiles_no_such_code(tmp_path, llvm
 
 
 def test_stages_command_writes_a_contact_sheet(tmp_path, llvm):
-    from whitted.images import read_png
-    from whitted.stages import render_all, stage_scenes
+    from whitted.images.png import read_png
+    from whitted.tools.stages import render_all, stage_scenes
 
     sheet = render_all(SCENES / "stages", tmp_path, size="16x16", echo=lambda line: None)
     assert sheet.is_file() and read_png(sheet).shape[0] > 100

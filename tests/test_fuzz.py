@@ -81,7 +81,7 @@ def make_case(index: int, folder: Path) -> tuple[Path, str]:
 
 def run_case(path: Path):
     out = path.with_suffix(".exr")
-    result = subprocess.run([sys.executable, "-m", "whitted.cli", "render", str(path), "-o", str(out),
+    result = subprocess.run([sys.executable, "-m", "whitted", "render", str(path), "-o", str(out),
                              "--size", "8x8"], capture_output=True, text=True, timeout=300)
     return result, out
 
@@ -94,7 +94,7 @@ def test_mutated_scenes_end_in_an_image_or_one_clear_error(tmp_path):
     for (path, what), (result, out) in zip(cases, outcomes):
         lines = result.stderr.strip().splitlines()
         if result.returncode == 0:
-            from whitted.images import read_exr
+            from whitted.images.exr import read_exr
 
             ok = out.is_file() and out.with_suffix(".png").is_file() and np.isfinite(read_exr(out)).all()
             images += ok
@@ -125,7 +125,7 @@ DEFINE_SCENES = [SCENES / "brief.xml", *sorted((SCENES / "stages").glob("*.xml")
 def define_case(index: int) -> tuple[Path, list[str]]:
     """A shipped scene and one or two of its <default>s set to garbage, huge, negative, NaN or
     empty values (seeded)."""
-    from whitted import scenefile
+    from whitted.scene import file as scenefile
 
     rng = random.Random(5000 + index)
     scene = rng.choice(DEFINE_SCENES)
@@ -145,13 +145,13 @@ def test_mutated_defines_end_in_an_image_or_one_line_naming_the_parameter(tmp_pa
     def run(indexed):
         index, (scene, args) = indexed
         out = tmp_path / f"define_{index:03d}.exr"
-        return subprocess.run([sys.executable, "-m", "whitted.cli", "render", str(scene), "-o", str(out), *args],
+        return subprocess.run([sys.executable, "-m", "whitted", "render", str(scene), "-o", str(out), *args],
                               capture_output=True, text=True, timeout=300), out
 
     with ThreadPoolExecutor(max_workers=2) as pool:
         outcomes = list(pool.map(run, enumerate(cases)))
     problems, images, errors = [], 0, 0
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     for (scene, args), (result, out) in zip(cases, outcomes):
         what = f"{scene.name} {' '.join(args)}"
@@ -187,14 +187,14 @@ import drjit as dr
 import mitsuba as mi
 import whitted
 whitted.register("llvm_ad_rgb")
-from whitted.loading import load_scene
-from whitted.registry import is_plugin
+from whitted import load_file
+from whitted.plugin.classes import is_plugin
 
 VALUES = [float("nan"), float("inf"), -float("inf"), -1.0, 0.0, 1e-30, 1e30, 0.5, 3.0, 1e6, -1e-6]
 scene_path, cases, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 rng = random.Random(seed)
 for index in range(cases):
-    scene = load_scene(scene_path, {"width": 8, "height": 8, "spp": 1})
+    scene = load_file(scene_path, **{"width": 8, "height": 8, "spp": 1})
     ours = {shape.bsdf().id() for shape in scene.shapes() if is_plugin(shape.bsdf())}
     params = mi.traverse(scene)
     keys = sorted(k for k in params.keys() if k.split(".")[0] in ours

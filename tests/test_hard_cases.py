@@ -30,7 +30,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from whitted.images import encode_exr, read_texture
+from whitted.images.exr import encode_exr
+from whitted.images.textures import read_texture
 from whitted.render import render_file
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -205,11 +206,11 @@ def test_numpy_camera_is_mitsubas(name):
     import mitsuba as mi
 
     import whitted
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     whitted.register(LLVM)
     path = HARD / f"{name}.xml"
-    sensor = load_scene(path, {}).sensors()[0]
+    sensor = load_file(path).sensors()[0]
     rows, cols = np.meshgrid(np.arange(SIZE), np.arange(SIZE), indexing="ij")
     position = mi.Point2f(((cols.ravel() + 0.5) / SIZE).astype(np.float32),
                           ((rows.ravel() + 0.5) / SIZE).astype(np.float32))

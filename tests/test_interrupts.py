@@ -1,6 +1,6 @@
 """Ctrl-C at any moment of a command: exit status 130, one line, and every output folder as it was.
 
-A command's files go into place together when its work is done (`whitted.files`); a Ctrl-C
+A command's files go into place together when its work is done (`whitted.images.atomic`, `whitted.interrupts`); a Ctrl-C
 before that leaves nothing, temporary or final, and one that comes after it is too late: the
 command ends as it would have (exit 0, its files, its lines). Either way the exit status says
 which happened, and nothing crashes.
@@ -46,7 +46,7 @@ def run(*args, cwd, moment=None, timeout=120):
     env.pop("WHITTED_TEST_INTERRUPT", None)
     if moment is not None:
         env["WHITTED_TEST_INTERRUPT"] = moment
-    return subprocess.run([sys.executable, "-m", "whitted.cli", *map(str, args)], cwd=cwd, env=env,
+    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=timeout)
 
 
@@ -63,7 +63,7 @@ def assert_interrupted(result, out: Path, before: list[str]):
 
 def assert_complete(result, out: Path, names: list[str]):
     """Exit 0, no line on stderr, and exactly the complete files."""
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     assert result.returncode == 0, (result.returncode, result.stderr[-2000:])
     assert result.stderr == ""
@@ -139,7 +139,7 @@ def test_ctrl_c_at_any_moment_from_outside_never_crashes_and_is_all_or_nothing(t
         delay = 0.1 + (length + 0.1) * k / 15  # from 0.1 s: Python's own start-up is Python's
         out = tmp_path / f"run{k}"
         out.mkdir()
-        process = subprocess.Popen([sys.executable, "-m", "whitted.cli", "render", str(scene), "--size",
+        process = subprocess.Popen([sys.executable, "-m", "whitted", "render", str(scene), "--size",
                                     "128x128", "--aa", "6", "-t", "1", "-o", str(out / "x.exr")],
                                    cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                    env={k: v for k, v in os.environ.items() if k != "WHITTED_TEST_INTERRUPT"})
@@ -187,8 +187,8 @@ import os, signal, sys, time
 import mitsuba as mi
 import whitted
 whitted.register("llvm_ad_rgb")
-from whitted.loading import load_scene
-scene = load_scene(sys.argv[1], {"width": 8, "height": 8})
+from whitted import load_file
+scene = load_file(sys.argv[1], **{"width": 8, "height": 8})
 for _ in range(3):
     mi.render(scene)
 try:
@@ -211,7 +211,7 @@ def test_a_sigint_after_a_whitted_render_in_python_raises_keyboard_interrupt(tmp
 
 def test_a_held_interrupt_is_raised_when_the_block_ends():
     """`held_interrupts` in Python: the SIGINT inside the block is raised at its end, not in it."""
-    from whitted.files import held_interrupts
+    from whitted.interrupts import held_interrupts
 
     reached = []
     with pytest.raises(KeyboardInterrupt):
@@ -226,7 +226,7 @@ def test_a_held_interrupt_is_raised_when_the_block_ends():
 def test_a_command_that_stops_before_its_commit_leaves_none_of_its_files(tmp_path):
     """`all_or_nothing`: a file written whole is still held until the commit; an interruption
     after the first of two renders leaves neither (nor the folder the command made)."""
-    from whitted.files import all_or_nothing, make_folder, write_whole
+    from whitted.images.atomic import all_or_nothing, make_folder, write_whole
 
     out = tmp_path / "out"
     with pytest.raises(KeyboardInterrupt):
@@ -239,7 +239,7 @@ def test_a_command_that_stops_before_its_commit_leaves_none_of_its_files(tmp_pat
 
 
 def test_a_command_that_commits_puts_every_file_in_place(tmp_path):
-    from whitted.files import all_or_nothing, commit, write_whole
+    from whitted.images.atomic import all_or_nothing, commit, write_whole
 
     with all_or_nothing():
         write_whole({tmp_path / "a.txt": lambda temp: temp.write_text("a")})

@@ -57,10 +57,10 @@ def register(variant: str) -> None:
 
 
 def scene_of(path, variant: str = LLVM, **overrides):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     register(variant)
-    return load_scene(path, {key: str(value) for key, value in overrides.items()})
+    return load_file(path, **{key: str(value) for key, value in overrides.items()})
 
 
 def direct():

@@ -1,7 +1,7 @@
 """The package as installed, not only as cloned: its packages, and its scenes from any directory.
 
 - pyproject.toml lists the packages explicitly (the shipped scenes, scenes/, are mapped onto
-  ``whitted.scenes``, which setuptools' discovery would not find): the list is the tree's, every
+  ``whitted.shipped_scenes``, which setuptools' discovery would not find): the list is the tree's, every
   folder of plugins/whitted with an __init__.py, and nothing else.
 - A wheel built from the tree and installed (not editable) into a fresh virtual environment whose
   other packages are the test environment's (a .pth file: nothing is downloaded), its ``whitted``
@@ -27,8 +27,8 @@ def test_the_packages_listed_in_pyproject_are_the_trees():
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     tree = {".".join(path.parent.relative_to(ROOT / "plugins").parts)
             for path in (ROOT / "plugins" / "whitted").rglob("__init__.py")}
-    assert set(config["packages"]) == tree | {"whitted.scenes"}
-    assert config["package-dir"]["whitted.scenes"] == "scenes"
+    assert set(config["packages"]) == tree | {"whitted.shipped_scenes"}
+    assert config["package-dir"]["whitted.shipped_scenes"] == "scenes"
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,7 @@ def run_installed(installed, *args, program="python"):
 
 
 def test_the_installed_package_finds_its_own_shipped_scenes(installed):
-    result = run_installed(installed, "-c", "import whitted, whitted.shipped as s; print(whitted.__file__); "
+    result = run_installed(installed, "-c", "import whitted, whitted.scene.shipped as s; print(whitted.__file__); "
                                             "print(s.folder()); print(len(s.names()))")
     assert result.returncode == 0, result.stderr
     package, scenes, count = result.stdout.split()

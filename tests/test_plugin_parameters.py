@@ -108,9 +108,9 @@ def image_file(tmp_path):
 
 @pytest.fixture
 def scene(tmp_path, image_file, llvm):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    return load_scene(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=16, height=16)))
+    return load_file(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=16, height=16)))
 
 
 def render(scene) -> np.ndarray:
@@ -126,7 +126,7 @@ def as_value(old, value):
 def signature(params, key: str) -> tuple[str, str]:
     """(our plugin's class, the parameter's name below it): "floor.diffuse_reflectance.min" ->
     ("Planar", "min"), "shiny.diffuse_reflectance.value" -> ("Phong", "diffuse_reflectance.value")."""
-    from whitted.registry import is_plugin
+    from whitted.plugin.classes import is_plugin
 
     node, depth = params.properties[key][2], 1
     while not is_plugin(node):
@@ -149,7 +149,7 @@ def test_every_parameter_our_plugins_expose_has_its_refusals_tested(scene):
 def test_an_update_the_xml_would_refuse_is_refused_in_one_line_and_changes_nothing(key, value, words, scene):
     import mitsuba as mi
 
-    from whitted.params import PluginParameterError
+    from whitted.plugin.params import PluginParameterError
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -170,7 +170,7 @@ def test_an_update_the_xml_would_refuse_is_refused_in_one_line_and_changes_nothi
 def test_a_refused_update_leaves_the_plugin_open_to_a_good_one(scene):
     import mitsuba as mi
 
-    from whitted.params import PluginParameterError
+    from whitted.plugin.params import PluginParameterError
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -190,7 +190,7 @@ def test_a_transmittance_above_one_no_longer_renders_negative_pixels(scene):
     pixels (1 - T < 0 on the nested surface)."""
     import mitsuba as mi
 
-    from whitted.params import PluginParameterError
+    from whitted.plugin.params import PluginParameterError
 
     params = mi.traverse(scene)
     params["window.transmittance.value"] = mi.Color3f(1.5)
@@ -203,11 +203,11 @@ def test_scalar_rgb_refuses_and_restores_too(tmp_path, image_file):
     import mitsuba as mi
 
     import whitted
-    from whitted.loading import load_scene
-    from whitted.params import PluginParameterError
+    from whitted import load_file
+    from whitted.plugin.params import PluginParameterError
 
     whitted.register("scalar_rgb")
-    scene = load_scene(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=8, height=8)))
+    scene = load_file(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=8, height=8)))
     params = mi.traverse(scene)
     params["shiny.reflectivity"] = mi.Color3f(2.0)
     with pytest.raises(PluginParameterError, match="reflectivity"):
@@ -231,19 +231,19 @@ def test_in_a_spectral_variant_an_update_is_upsampled_again_as_a_fresh_load_woul
     import mitsuba as mi
 
     import whitted
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     whitted.register("llvm_ad_spectral")
     text = scene_xml(SCENE.format(image=image_file), width=16, height=16)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the unjittered sampler's wavelengths
-        scene = load_scene(write_scene(tmp_path, text))
+        scene = load_file(write_scene(tmp_path, text))
         before = render(scene)
         params = mi.traverse(scene)
         assert type(params[key]).__name__ == "Color3f"
         params[key] = mi.Color3f(value)
         params.update()
         after = render(scene)
-        fresh = render(load_scene(write_scene(tmp_path, text.replace(*xml), "fresh.xml")))
+        fresh = render(load_file(write_scene(tmp_path, text.replace(*xml), "fresh.xml")))
     assert np.abs(after - before).max() > 1e-2
     assert np.array_equal(after, fresh)

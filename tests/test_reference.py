@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 
 from whitted.errors import WhittedError
-from whitted.images import encode_exr, write_png
-from whitted.reference import load_scene, render
+from whitted.images.exr import encode_exr
+from whitted.images.png import write_png
+from whitted.reference import read_scene, render
 from whitted.reference.textures import Bitmap, Spheremap
 from whitted.reference.trace import Hit, Tracer, fresnel, hit_at, intersect
 
@@ -141,7 +142,7 @@ def test_checker3d_cells(tmp_path):
                f'<rgb name="color0" value="1, 0, 0"/><rgb name="color1" value="0, 0, 1"/>'
                f'<float name="scale" value="{scale}"/><string name="axes" value="xy"/></texture>')
         body = f'<shape type="rectangle"><bsdf type="diffuse">{tex}</bsdf></shape>'
-        return load_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
+        return read_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
 
     points = [(0.5, 0.5), (-0.5, 0.5), (-0.5, -0.5), (-1.5, 0.2), (1.2, -0.3), (-2.5, -3.5), (0.0, 0.0)]
     p = np.array([(x, y, 7.0) for x, y in points])
@@ -175,20 +176,20 @@ def test_errors_name_file_and_element(tmp_path):
     for body, expected in cases.items():
         path = write(tmp_path, scene_xml(body))
         with pytest.raises(WhittedError) as err:
-            load_scene(path)
+            read_scene(path)
         assert str(path) in str(err.value) and expected in str(err.value), str(err.value)
     jittered = write(tmp_path, scene_xml(PLANE).replace('value="false"', 'value="true"'))
     with pytest.raises(WhittedError, match="deterministic sampler"):
-        load_scene(jittered)
+        read_scene(jittered)
     with pytest.raises(WhittedError, match="no <default"):
-        load_scene(write(tmp_path, scene_xml(PLANE)), {"spp": "4"})
+        read_scene(write(tmp_path, scene_xml(PLANE)), {"spp": "4"})
 
 
 def test_defaults_and_overrides(tmp_path):
     text = scene_xml(PLANE, spp="$spp").replace("<integrator", '<default name="spp" value="4"/><integrator')
     path = write(tmp_path, text)
-    assert load_scene(path).camera.spp_side == 2
-    assert load_scene(path, {"spp": "5"}).camera.spp_side == 3  # rounded up to 9 = 3 x 3
+    assert read_scene(path).camera.spp_side == 2
+    assert read_scene(path, {"spp": "5"}).camera.spp_side == 3  # rounded up to 9 = 3 x 3
     assert render(path, {"spp": "9"}).rays["camera"] == 9
 
 
@@ -249,7 +250,7 @@ def test_camera_and_geometry_match_mitsuba(tmp_path):
     aovs = run_mitsuba(AOV_SCRIPT, tmp_path, *paths)
     for i, (fov_axis, width, height) in enumerate(CAMERAS):
         aov = aovs[f"arr_{i}"].reshape(-1, 9)
-        scene = load_scene(write(tmp_path, scene_xml(GEOMETRY, width=width, height=height, fov=50.0,
+        scene = read_scene(write(tmp_path, scene_xml(GEOMETRY, width=width, height=height, fov=50.0,
                                                      fov_axis=fov_axis, camera=CAMERA)))
         o, d, _, pixel, _, t_max = Tracer(scene).camera_batch(0, width * height)
         assert (pixel == np.arange(width * height)).all()
@@ -287,6 +288,6 @@ def test_bitmap_lookup_matches_mitsuba(tmp_path, suffix):
                 f'<string name="filename" value="{path.name}"/><string name="wrap_mode" value="{wrap}"/>'
                 f'<string name="filter_type" value="{filt}"/><boolean name="raw" value="{raw.lower()}"/>'
                 '</texture></bsdf></shape>')
-        bitmap = load_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
+        bitmap = read_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
         got = bitmap.lookup(uv[:, 0], uv[:, 1])
         assert np.abs(got - expected[key]).max() < 1e-5, key

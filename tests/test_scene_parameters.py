@@ -58,9 +58,9 @@ IMAGES = ("floor.diffuse_reflectance.image.data", "globe.diffuse_reflectance.ima
 
 @pytest.fixture
 def scene(tmp_path, llvm):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    return load_scene(write_scene(tmp_path, PLUGINS))
+    return load_file(write_scene(tmp_path, PLUGINS))
 
 
 def render(scene, **kwargs):
@@ -101,7 +101,7 @@ def test_params_update_changes_the_next_render_as_a_fresh_load_would(key, value,
     """The updated scene renders what a scene written with the new value renders."""
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -113,7 +113,7 @@ def test_params_update_changes_the_next_render_as_a_fresh_load_would(key, value,
         assert np.abs(after[pixel] - before[pixel]).max() > 1e-3
     # The same value written into the XML and loaded afresh: the same image.
     written = edited_xml(key, value)
-    fresh = render(load_scene(write_scene(tmp_path, written, "fresh.xml")))
+    fresh = render(load_file(write_scene(tmp_path, written, "fresh.xml")))
     assert np.abs(after - fresh).max() < 1e-6
 
 
@@ -145,9 +145,9 @@ def edited_xml(key: str, value) -> str:
 def test_setting_reflectivity_to_zero_drops_the_whitted_mirror_section(llvm):
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    scene = load_scene(SCENES / "stages" / "07_mirror_sphere.xml", {"width": 24, "height": 24})
+    scene = load_file(SCENES / "stages" / "07_mirror_sphere.xml", **{"width": 24, "height": 24})
     mi.render(scene)
     assert scene.integrator().effects.reflection
     assert scene.integrator().ray_counts()["reflected"] > 0

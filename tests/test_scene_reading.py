@@ -1,7 +1,7 @@
 """Both engines read a scene file as Mitsuba's loader does: includes, where relative names are
 looked for, <default>s that are declared but never used, and one line for what is wrong.
 
-Each test runs the CLI in a subprocess (as a user meets it) or `whitted.scenefile` directly.
+Each test runs the CLI in a subprocess (as a user meets it) or `whitted.scene.file` directly.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ ENGINES = ["mitsuba", "reference"]
 
 
 def whitted(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "whitted.cli", *map(str, args)], cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd,
                           capture_output=True, text=True, timeout=300)
 
 
@@ -58,7 +58,7 @@ def brief_with_included_sensor(folder: Path, include: str = "parts/sensor.xml") 
 def test_a_sensor_pulled_in_by_include_renders_as_the_scene_written_whole(engine, tmp_path):
     """Before, "has no <sensor>"; Mitsuba's own mi.load_file rendered it. Now the same image, bit
     for bit, as the scene with its sensor written in place."""
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     whole = tmp_path / "whole.xml"
     whole.write_text(BRIEF)
@@ -173,7 +173,7 @@ def test_a_define_that_is_not_a_number_names_the_define(engine, tmp_path):
 
 
 def test_the_first_of_two_declarations_of_a_default_counts_as_in_mitsuba(tmp_path):
-    from whitted import scenefile
+    from whitted.scene import file as scenefile
 
     scene = tmp_path / "twice.xml"
     scene.write_text(BRIEF.replace('<default name="spp" value="4"/>',
@@ -183,7 +183,7 @@ def test_the_first_of_two_declarations_of_a_default_counts_as_in_mitsuba(tmp_pat
 
 def test_a_texture_in_the_current_folder_is_found_as_mitsubas_resolver_finds_it(tmp_path):
     """A relative texture name is looked for in the scene's folder, then in the current one."""
-    from whitted import scenefile
+    from whitted.scene import file as scenefile
 
     (tmp_path / "scene").mkdir()
     scene = tmp_path / "scene" / "scene.xml"

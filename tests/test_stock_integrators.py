@@ -49,9 +49,9 @@ def has_light(path: Path) -> bool:
 def stock_render(path: Path, integrator: str, spp: int = 4) -> np.ndarray:
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    scene = load_scene(path, {"width": SIZE, "height": SIZE, "spp": 1}, inspect=False)
+    scene = load_file(path, **{"width": SIZE, "height": SIZE, "spp": 1}, inspect=False)
     return np.array(mi.render(scene, integrator=mi.load_dict(STOCK[integrator]), spp=spp))
 
 
@@ -81,10 +81,10 @@ STOCK_ONLY = scene_xml("""
 RENDER_STOCK_ONLY = """
 import sys, numpy as np, mitsuba as mi, whitted
 whitted.register("llvm_ad_rgb")
-from whitted.loading import load_scene
+from whitted import load_file
 keep = []
 for before in sys.argv[3:]:  # scenes with our plugins, rendered with path and kept alive
-    scene = load_scene(before, {"width": 16, "height": 16}, inspect=False)
+    scene = load_file(before, **{"width": 16, "height": 16}, inspect=False)
     mi.render(scene, integrator=mi.load_dict({"type": "path"}), spp=4)
     keep.append(scene)
 stock = mi.load_file(sys.argv[1], parallel=False)
@@ -108,7 +108,7 @@ def test_a_stock_scene_renders_the_same_after_scenes_with_our_plugins(tmp_path):
 
 
 def whitted_cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "whitted.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "whitted", *args], capture_output=True,
                           text=True, cwd=cwd, timeout=300)
 
 
@@ -128,7 +128,7 @@ def test_render_a_scene_whose_integrator_is_a_stock_one(tmp_path):
 @pytest.mark.parametrize("spec,name", [("path:max_depth=3", "path"), ("volpath", "volpath"),
                                        ("prb:max_depth=2", "prb"), ("direct", "direct")])
 def test_render_with_another_integrator_for_one_render(spec, name, tmp_path):
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     out = tmp_path / f"{name}.exr"
     result = whitted_cli("render", str(SCENES / "brief.xml"), "--size", "16x16", "--integrator", spec,
@@ -148,7 +148,7 @@ def test_integrator_option_can_name_whitted_itself(tmp_path):
 
 
 def test_integrator_spec_is_parsed_as_mitsuba_types():
-    from whitted.stock import integrator_of
+    from whitted.render.stock import integrator_of
 
     assert integrator_of("path") == {"type": "path"}
     assert integrator_of("path:max_depth=8,hide_emitters=true, rr_depth = 3") == {
@@ -174,9 +174,9 @@ def test_volpath_sees_through_passthrough_in_shadow_rays_path_does_not(tmp_path,
     do for Mitsuba's own mask). To 1e-4 relative."""
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    scene = load_scene(write_scene(tmp_path, SHADOW_THROUGH_PASSTHROUGH), inspect=False)
+    scene = load_file(write_scene(tmp_path, SHADOW_THROUGH_PASSTHROUGH), inspect=False)
     centre = {}
     for name in ("volpath", "path"):
         image = np.array(mi.render(scene, integrator=mi.load_dict({"type": name, "max_depth": 2}), spp=1))
@@ -191,9 +191,9 @@ def test_a_path_scene_with_unlimited_depth_loads_and_renders(tmp_path, llvm):
     refused max_depth < 1 for any plugin)."""
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     text = STOCK_ONLY.replace('<integer name="max_depth" value="$max_depth"/>', "").replace(
         '<integrator type="whitted">', '<integrator type="path"><integer name="max_depth" value="-1"/>')
-    scene = load_scene(write_scene(tmp_path, text))
+    scene = load_file(write_scene(tmp_path, text))
     assert np.array(mi.render(scene, spp=4)).std() > 0

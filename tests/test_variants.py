@@ -42,11 +42,11 @@ LUMINANCE = np.array([0.212671, 0.715160, 0.072169])  # mi.luminance: linear sRG
 
 def quiet_load(path, overrides=None, **kwargs):
     """load_scene without the warnings a tiny render of the brief gives (no test is about them)."""
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return load_scene(path, overrides or {}, **kwargs)
+        return load_file(path, **(overrides or {}))
 
 
 def rendered(variant: str, path=BRIEF, integrator=None, **overrides) -> np.ndarray:
@@ -90,7 +90,7 @@ def brief_rgb() -> np.ndarray:
 
 
 def spectral_difference(brief_rgb, path=BRIEF) -> dict:
-    from whitted.compare import compare_images
+    from whitted.tools.compare import compare_images
 
     spectral = rendered("llvm_ad_spectral", path, width=SPECTRAL_SIZE, height=SPECTRAL_SIZE, spp=SPECTRAL_SPP)
     assert spectral.shape == brief_rgb.shape == (SPECTRAL_SIZE, SPECTRAL_SIZE, 3)
@@ -279,7 +279,7 @@ def test_passthrough_samples_its_nested_bsdf_in_scalar_rgb():
                                               ("llvm_ad_mono_polarized", "llvm_ad_mono")])
 def test_a_polarised_variant_is_refused_in_one_line_with_the_variant_to_use(variant, instead):
     from whitted.errors import WhittedError
-    from whitted.variant import check
+    from whitted.plugin.variant import check
 
     with pytest.raises(WhittedError) as refusal:
         check(variant)
@@ -290,7 +290,7 @@ def test_a_polarised_variant_is_refused_in_one_line_with_the_variant_to_use(vari
 
 @pytest.mark.parametrize("variant", ["llvm_ad_spectral", "scalar_spectral", "llvm_ad_mono", "llvm_ad_rgb"])
 def test_every_unpolarised_variant_is_accepted(variant):
-    from whitted.variant import check
+    from whitted.plugin.variant import check
 
     assert check(variant) is None
 
@@ -299,7 +299,7 @@ def test_a_cuda_variant_without_a_gpu_is_refused_with_the_llvm_and_scalar_ones_t
     import drjit as dr
 
     from whitted.errors import WhittedError
-    from whitted.variant import check
+    from whitted.plugin.variant import check
 
     if dr.has_backend(dr.JitBackend.CUDA):
         pytest.skip("this machine has a CUDA GPU")
@@ -314,11 +314,11 @@ def test_a_spectral_render_whose_wavelengths_are_the_same_in_every_pixel_is_warn
     """The brief's sampler (stratified, jitter off) at its 4 spp: every pixel's rays carry the
     same wavelengths, the image a colour cast (see the bounds above)."""
     import whitted
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     whitted.register("llvm_ad_spectral")
     with pytest.warns(RuntimeWarning, match="jitter") as caught:
-        load_scene(BRIEF, {"width": 8, "height": 8, "spp": 4})
+        load_file(BRIEF, **{"width": 8, "height": 8, "spp": 4})
     assert [str(w.message) for w in caught if "wavelength" in str(w.message)]
 
 
@@ -341,9 +341,9 @@ def test_an_orthographic_camera_casts_width_x_height_x_spp_camera_rays(tmp_path,
     """Its rays share one direction (ray.d has width 1); the lanes are the widest field's."""
     import mitsuba as mi
 
-    from whitted.loading import load_scene
+    from whitted import load_file
 
-    scene = load_scene(write_scene(tmp_path, ORTHOGRAPHIC))
+    scene = load_file(write_scene(tmp_path, ORTHOGRAPHIC))
     image = np.array(mi.render(scene))
     counts = scene.integrator().ray_counts()
     assert counts["camera"] == 12 * 10 * 4
@@ -356,7 +356,7 @@ def test_ray_counts_and_the_statistics_line_name_each_kind_alike(llvm):
     import mitsuba as mi
 
     from whitted.raykinds import RayKind
-    from whitted.statistics import RenderStats
+    from whitted.render.stats import RenderStats
 
     scene = quiet_load(SCENES / "stages" / "10_transparent.xml", {"width": 8, "height": 8, "spp": 1})
     mi.render(scene)
@@ -395,7 +395,7 @@ def test_inside_mi_render_a_jit_variant_wraps_the_refusal_which_is_its_cause(tmp
     KeyboardInterrupt, SystemExit): the reason is the cause, in Python's words."""
     import mitsuba as mi
 
-    from whitted.effects import Refusal
+    from whitted.integrators.effects import Refusal
 
     scene = medium_scene(tmp_path, "llvm_ad_rgb")
     with pytest.raises(RuntimeError) as error:
@@ -409,7 +409,7 @@ def test_inside_mi_render_a_jit_variant_wraps_the_refusal_which_is_its_cause(tmp
 def test_in_a_scalar_variant_mi_render_raises_the_refusal_itself(tmp_path):
     import mitsuba as mi
 
-    from whitted.effects import Refusal
+    from whitted.integrators.effects import Refusal
 
     scene = medium_scene(tmp_path, "scalar_rgb")
     with pytest.raises(Refusal, match="participating media") as refusal:
@@ -418,7 +418,7 @@ def test_in_a_scalar_variant_mi_render_raises_the_refusal_itself(tmp_path):
 
 
 def test_the_integrators_prepare_raises_the_refusal_before_any_render(tmp_path):
-    from whitted.effects import Refusal
+    from whitted.integrators.effects import Refusal
 
     scene = medium_scene(tmp_path, "llvm_ad_rgb")
     with pytest.raises(Refusal) as refusal:
@@ -428,11 +428,11 @@ def test_the_integrators_prepare_raises_the_refusal_before_any_render(tmp_path):
 
 
 def test_the_command_line_is_given_its_own_options_as_the_way_out(tmp_path):
-    """While the whitted command runs (`whitted.variant.speaking_to("cli")`, as cli.main runs
+    """While the whitted command runs (`whitted.plugin.variant.speaking_to("cli")`, as cli.main runs
     every command), the way out is ``--integrator volpath``; the same refusal from Python says
     mi.render(...)."""
-    from whitted.effects import Refusal
-    from whitted.variant import speaking_to
+    from whitted.integrators.effects import Refusal
+    from whitted.plugin.variant import speaking_to
 
     scene = medium_scene(tmp_path, "llvm_ad_rgb")
 

@@ -137,7 +137,7 @@ def test_point_in_shadow_gets_ambient_only(tmp_path, llvm):
 
 def _quadrant_png(path):
     """A 2x2 PNG: top row red, green; bottom row blue, white."""
-    from whitted.images import write_png
+    from whitted.images.png import write_png
 
     pixels = np.array([[[255, 0, 0], [0, 255, 0]], [[0, 0, 255], [255, 255, 255]]], dtype=np.uint8)
     write_png(path, pixels)
@@ -197,10 +197,10 @@ def test_scalar_and_llvm_variants_agree(stage, llvm):
 
 
 def test_effects_name_only_what_the_stage_has(llvm):
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     def effects(stage):
-        scene = load_scene(SCENES / "stages" / f"{stage}.xml")
+        scene = load_file(SCENES / "stages" / f"{stage}.xml")
         return scene.integrator().prepare(scene)
 
     diffuse, mirror = effects("02_diffuse"), effects("07_mirror_sphere")
@@ -216,7 +216,7 @@ def test_effects_name_only_what_the_stage_has(llvm):
 def test_effects_see_textures_under_any_bsdf(tmp_path, llvm):
     """A procedural texture on a stock diffuse, or inside a passthrough, is a texture too (only
     bitmaps under stock BSDFs were seen)."""
-    from whitted.loading import load_scene
+    from whitted import load_file
 
     checker = '<texture type="checker3d" name="reflectance"/>'
     for material in (f'<bsdf type="diffuse">{checker}</bsdf>',
@@ -224,16 +224,16 @@ def test_effects_see_textures_under_any_bsdf(tmp_path, llvm):
         path = write_scene(tmp_path, scene_xml(
             '<emitter type="point"><point name="position" x="0" y="2" z="0"/></emitter>'
             f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{material}</shape>'))
-        scene = load_scene(path)
+        scene = load_file(path)
         assert scene.integrator().prepare(scene).textures, material
     plain = write_scene(tmp_path, scene_xml('<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>'
                                             '<bsdf type="diffuse"/></shape>'))
-    scene = load_scene(plain)
+    scene = load_file(plain)
     assert not scene.integrator().prepare(scene).textures
 
 
 def test_effects_command_prints_json():
-    result = subprocess.run([sys.executable, "-m", "whitted.cli", "effects", "--json",
+    result = subprocess.run([sys.executable, "-m", "whitted", "effects", "--json",
                              str(SCENES / "stages" / "04_shadows.xml")], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     import json
@@ -244,7 +244,7 @@ def test_effects_command_prints_json():
 
 def _whitted(*args, env=None, cwd=None):
     full_env = dict(os.environ, **(env or {}))
-    return subprocess.run([sys.executable, "-m", "whitted.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "whitted", *args], capture_output=True, text=True,
                           env=full_env, cwd=cwd, timeout=300)
 
 
@@ -256,7 +256,7 @@ def test_render_writes_exr_and_png_and_a_statistics_line(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["brief.exr", "brief.png"]  # no temporaries
     stats = result.stdout.strip().splitlines()[-1]
     assert stats.startswith("32x24, 1 spp, llvm_ad_rgb") and "rays: camera 768, shadow" in stats
-    from whitted.images import read_exr
+    from whitted.images.exr import read_exr
 
     assert read_exr(out).shape == (24, 32, 3)
 

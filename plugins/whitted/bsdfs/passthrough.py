@@ -41,7 +41,7 @@ and tinted; ``path`` and ``direct`` test shadow rays for any hit, so there it ca
 (as ``mask`` does). ``transmittance`` is exposed to ``mi.traverse`` (e.g. ``transmittance.value``),
 and so is the nested BSDF's every parameter (``nested.*``); ``params.update()`` checks
 ``transmittance`` as the XML loader does (each channel in [0, 1]: a value refused raises
-`whitted.params.PluginParameterError`, and the surface keeps the value it had). In a spectral
+`whitted.plugin.params.PluginParameterError`, and the surface keeps the value it had). In a spectral
 variant T is the spectrum Mitsuba's ``srgb`` upsamples it to, in a mono one its luminance.
 
 .. code-block:: xml
@@ -57,7 +57,7 @@ variant T is the spectrum Mitsuba's ``srgb`` upsamples it to, in a mono one its 
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from ..plugin import params
 from .response import BRIEF, response_of, shadow_filter_of, stock_response
 
 ONE_MINUS_EPSILON = 0.99999994039535522  # the largest float32 below 1 (dr.one_minus_epsilon(Float32))

@@ -26,12 +26,12 @@ Phong material with mirror reflectivity (:monosp:`phong`)
 
 Every parameter is exposed to ``mi.traverse`` (``diffuse_reflectance`` through its texture, e.g.
 ``diffuse_reflectance.value``); ``params.update()`` checks each as the XML loader does (a value
-refused raises `whitted.params.PluginParameterError` and the material keeps the values it had)
+refused raises `whitted.plugin.params.PluginParameterError` and the material keeps the values it had)
 and re-reads which lobes are present.
 
 In every variant: the colours are RGB as written (what ``mi.traverse`` shows); a spectral
 variant renders the smooth spectrum Mitsuba's ``srgb`` texture upsamples each to, a mono one its
-luminance (`whitted.params.Upsampled`). There the energy scaling below takes the largest of
+luminance (`whitted.plugin.params.Upsampled`). There the energy scaling below takes the largest of
 kd + ks + reflectivity over the wavelengths a ray carries.
 
 **Under the** ``whitted`` **integrator** (the brief's model), the light leaving a hit point toward
@@ -84,7 +84,7 @@ counterpart: a path tracer finds that light by tracing it (indirect illumination
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from ..plugin import params
 from .response import WhittedResponse
 
 DIFFUSE, GLOSSY, MIRROR = 0, 1, 2  # component indices (fixed, whichever lobes are present)

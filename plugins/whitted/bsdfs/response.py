@@ -60,7 +60,7 @@ from dataclasses import dataclass
 import drjit as dr
 import mitsuba as mi
 
-from .. import registry
+from ..plugin.classes import is_plugin
 
 BRIEF, MITSUBA = "brief", "mitsuba"  # the integrator's units
 SMOOTH = mi.BSDFFlags.Diffuse | mi.BSDFFlags.Glossy  # the lobes of a local term
@@ -118,7 +118,7 @@ def ask(function, si, ray, active, *args):
 
 def is_ours(bsdf) -> bool:
     """A BSDF of this package (``phong``, ``passthrough``): it answers for itself."""
-    return registry.is_plugin(bsdf, "phong", "passthrough")
+    return is_plugin(bsdf, "phong", "passthrough")
 
 
 def nested_bsdfs(bsdf) -> list:
@@ -167,7 +167,7 @@ def component_sides(bsdf) -> list[tuple[bool, bool]]:
         return ([(True, False)] * inner[0].component_count() + [(False, True)] * inner[1].component_count())
     if inner:  # blendbsdf (its two, in order), bumpmap, normalmap (the one inside)
         return [sides for nested in inner for sides in component_sides(nested)]
-    if registry.is_plugin(bsdf, "passthrough"):
+    if is_plugin(bsdf, "passthrough"):
         return component_sides(bsdf.nested) + [(True, True)]
     return [(True, True)] * bsdf.component_count()
 
@@ -245,7 +245,7 @@ def composed_response(bsdf, si, active, mode):
         response = inner.scaled(opacity)
         response.pass_weight = (1.0 - opacity) + response.pass_weight
         return response
-    if registry.is_plugin(bsdf, "passthrough"):  # ours: its nested surface, and T straight on
+    if is_plugin(bsdf, "passthrough"):  # ours: its nested surface, and T straight on
         return bsdf.composed_response(si, active, mode)
     if not holds_a_mask(bsdf):
         return None

@@ -111,7 +111,7 @@ Before rendering, the integrator reads the scene into an `Effects` record and tr
 kernel sections that record names (delta lights, sampled lights, emitters hit, the environment,
 the Phong and the eval() local term, each kind of branch, tinted shadows). Participating media,
 polarised variants and emitters no ray can meet (``directionalarea``) are refused in one line
-(`whitted.effects.Refusal`, a RuntimeError, its way out in the caller's words). From Python,
+(`whitted.integrators.effects.Refusal`, a RuntimeError, its way out in the caller's words). From Python,
 ``integrator.prepare(scene)`` (which every render calls) raises it as it is; inside
 ``mi.render`` a JIT variant's Dr.Jit raises its own RuntimeError ("drjit.custom(...): error
 while performing a custom differentiable operation") with the refusal as its ``__cause__``,
@@ -155,6 +155,8 @@ a bound on its iterations, and with one it generates invalid LLVM code for this 
     </integrator>
 """
 
+from __future__ import annotations
+
 import math
 import warnings
 from dataclasses import dataclass
@@ -162,10 +164,10 @@ from dataclasses import dataclass
 import drjit as dr
 import mitsuba as mi
 
-from .. import footprint, params
+from ..plugin import footprint, params
 from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, ask, local_eval_of, response_of,
                               shadow_filter_of)
-from ..effects import DELTA_LIGHT, effects_of, everything
+from .effects import DELTA_LIGHT, effects_of, everything
 from ..raykinds import RAY_KINDS, RayKind
 
 MAX_DEPTH = 32  # surface interactions along a branch
@@ -362,17 +364,26 @@ def define():
             self._ambient = params.Upsampled(self.ambient, illuminant=True)
             self._background = params.Upsampled(self.background, illuminant=True)
             self.effects = None
+            self._inspected = None  # what the last inspection was of (see `inspect`)
             self._counts = None
             self.offset_floor = 0.0
-            self.measure_footprints = False  # set by `whitted.corners` for its first pass
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
-        def prepare(self, scene):
+        def inspect(self, scene):
+            """What ``scene`` calls for (its `Effects`), read once and kept: read again only
+            when the scene, its BSDFs' lobes (``params.update()`` may switch one on or off) or
+            this integrator's settings are not those of the last inspection. Raises the
+            `whitted.integrators.effects.Refusal` of what has no meaning in Whitted's model."""
             settings = dict(shadows=self.shadows, shadow_mode=self.shadow_mode)
+            key = (id(scene), tuple(scene.bbox().min), tuple(scene.bbox().max), self.units,
+                   self.specialize, tuple(sorted(settings.items())),
+                   tuple(int(shape.bsdf().flags()) for shape in scene.shapes()),
+                   tuple(emitter.class_name() for emitter in scene.emitters()))
+            if key == self._inspected:
+                return self.effects
             self.effects = effects_of(scene, units=self.units, **settings)
             if not self.specialize:  # every section compiled in, whatever the scene calls for
                 self.effects = everything(self.effects, **settings)
-            self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
             extents = [float(v) for v in scene.bbox().extents()]
             extent = max(extents) if extents and all(math.isfinite(v) for v in extents) else 0.0
             self.offset_floor = OFFSET_FLOOR * max(0.0, extent)
@@ -382,7 +393,15 @@ def define():
             self.light_choice = mi.DiscreteDistribution(
                 [scene.emitters()[i].sampling_weight() for i in self.sampled_indices]) if self.sampled_indices else None
             self.warn_of_fixed_wavelengths(scene)
+            self._inspected = key
             return self.effects
+
+        def prepare(self, scene):
+            """Before a render: the scene inspected (`inspect`: at load already, as a rule), the
+            ray counters at 0. Returns the Effects."""
+            effects = self.inspect(scene)
+            self._counts = dr.zeros(mi.UInt32, len(RayKind)) if is_jit() else [0] * len(RayKind)
+            return effects
 
         def warn_of_fixed_wavelengths(self, scene):
             """Say once that a spectral render with an unjittered sampler shifts its colours.
@@ -422,6 +441,22 @@ def define():
             raise NotImplementedError(
                 "the whitted integrator is differentiable in forward mode only (dr.forward); "
                 "for reverse mode render with prb")
+
+        def settings(self, **changes) -> dict:
+            """This integrator's parameters as a Mitsuba plugin dict, ``changes`` applied:
+            ``mi.load_dict(integrator.settings(units="mitsuba"))`` is such an integrator in
+            Mitsuba's units (the brief's ``falloff`` is left out there)."""
+            settings = {"type": "whitted", "max_depth": self.max_depth, "units": self.units,
+                        "emitter_samples": self.emitter_samples, "ambient": mi.ScalarColor3f(self.ambient),
+                        "falloff": self.falloff, "shadows": self.shadows, "shadow_mode": self.shadow_mode,
+                        "hide_emitters": self.hide_emitters, "background": mi.ScalarColor3f(self.background),
+                        "min_weight": float(self.min_weight), "specialize": self.specialize}
+            settings.update(changes)
+            for colour in ("ambient", "background"):
+                settings[colour] = mi.ScalarColor3f(settings[colour])
+            if settings["units"] == MITSUBA:
+                settings.pop("falloff")
+            return settings
 
         def ray_counts(self) -> dict:
             """Rays cast by kind during the last render."""
@@ -590,13 +625,26 @@ def define():
 
         # ---- The Whitted tree, depth first in one loop ----
         def sample(self, scene, sampler, ray, medium=None, active=True):
-            fx = self.effects if self.effects is not None else self.prepare(scene)
+            radiance, _ = self.walk(scene, sampler, ray, active, with_rate=False)
+            return radiance, mi.Bool(True), []
+
+        def sample_with_footprint(self, scene, sampler, ray, active=True):
+            """(radiance, texture rate) of camera rays with differentials: the rate is the most
+            texture cells or texels a pixel's footprint covers at a visible hit, its cone carried
+            through mirrors and glass (`whitted.plugin.footprint`; the footprint rule of
+            adaptive supersampling and Whitted's corners asks for it)."""
+            return self.walk(scene, sampler, ray, active, with_rate=True)
+
+        def walk(self, scene, sampler, ray, active, with_rate: bool):
+            """(radiance, texture rate or None) of the camera rays ``ray``: the tree of their
+            branches walked depth first (see the class's manual)."""
+            fx = self.effects if self.effects is not None else self.prepare(scene)  # (a direct call)
             kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, fx.passthrough),
                                                 (RayKind.REFRACTED, fx.refraction),
                                                 (RayKind.REFLECTED, fx.reflection)) if present]
             floor = self.offset_floor
-            # The footprint rule's measure (`whitted.footprint`), on camera rays with differentials
-            measuring = self.measure_footprints and fx.textures and isinstance(ray, mi.RayDifferential3f)
+            # The footprint rule's measure (`whitted.plugin.footprint`), where textures can alias
+            measuring = with_rate and fx.textures
             sees_emitters = fx.emitters_hit or fx.environment
             uses_sampler = fx.local and fx.sampled_lights > 0
 
@@ -715,7 +763,9 @@ def define():
                     dr.scatter_reduce(dr.ReduceOp.Add, self._counts, walk.rays[kind], mi.UInt32(int(kind)))
                 else:
                     self._counts[kind] += int(walk.rays[kind])
-            return walk.radiance, mi.Bool(True), [walk.rate] if measuring else []
+            if with_rate and not measuring:  # no texture: nothing to alias
+                return walk.radiance, dr.zeros(mi.Float, width) if is_jit() else 0.0
+            return walk.radiance, walk.rate if measuring else None
 
         def aov_names(self):
             return []

@@ -1,6 +1,6 @@
 """An independent reference for the Whitted plugins: pure Python + numpy, float64, no Mitsuba.
 
-It reads the same Mitsuba 3 XML scenes (`load_scene`) and renders them with the same model
+It reads the same Mitsuba 3 XML scenes (`read_scene`) and renders them with the same model
 (`render`), written to be checked by reading. Per ray at depth k (camera rays: k = 1), hitting a
 surface at p with unit direction d, outward shading normal n_s, viewer-facing normal n, v = -d:
 
@@ -21,8 +21,8 @@ Textures (bitmap, planar, checker3d, spheremap) are looked up as Mitsuba's bitma
     result = render("scene.xml", {"spp": "16"})
     result.image  # (H, W, 3) float64 linear RGB, row 0 = top;  result.rays, result.seconds
 
-Imports only numpy, the standard library and the Mitsuba-free modules `whitted.errors`,
-`whitted.images`, `whitted.raykinds` and `whitted.scenefile`.
+Imports only numpy, the standard library and the Mitsuba-free `whitted.errors`,
+`whitted.raykinds`, `whitted.images` and `whitted.scene`.
 """
 
 from __future__ import annotations
@@ -34,10 +34,10 @@ import numpy as np
 
 from ..raykinds import RAY_KINDS
 from .model import Scene
-from .reader import load_scene
+from .reader import read_scene
 from .trace import Tracer
 
-__all__ = ["RAY_KINDS", "Result", "Scene", "load_scene", "render", "render_scene"]
+__all__ = ["RAY_KINDS", "Result", "Scene", "read_scene", "render", "render_scene"]
 
 
 @dataclass
@@ -57,4 +57,4 @@ def render_scene(scene: Scene) -> Result:
 
 def render(scene_path, overrides: dict[str, str] | None = None) -> Result:
     """Load the scene at `scene_path` (with <default> values replaced by `overrides`) and render it."""
-    return render_scene(load_scene(scene_path, overrides))
+    return render_scene(read_scene(scene_path, overrides))

@@ -1,6 +1,6 @@
 """Read a Mitsuba 3 XML scene into the reference tracer's dataclasses (`whitted.reference.model`).
 
-Its own small reader (xml.etree through `whitted.scenefile`, the parse and the ``$name`` defaults
+Its own small reader (xml.etree through `whitted.scene.file`, the parse and the ``$name`` defaults
 shared with the Mitsuba side), independent of Mitsuba's: it accepts only what the Whitted model of
 `whitted.reference` defines and raises `WhittedError` for anything else, with one line naming the
 file, the element and what is wrong, so the reference never quietly renders a different scene.
@@ -11,6 +11,7 @@ applied after the ones before it, M = T_new @ M.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 import re
@@ -18,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import scenefile
+from ..scene import file as scenefile
 from ..errors import WhittedError
-from ..images import read_texture
+from ..images.textures import read_texture
 from .model import (Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene,
                     Shape)
 from .textures import Bitmap, Checker3d, Constant, Planar, Spheremap
@@ -217,8 +218,9 @@ class Params:
 
 
 class Reader:
-    def __init__(self, path, overrides):
-        self.path = Path(path)
+    def __init__(self, scene_file, overrides):
+        self.scene_file = scene_file
+        self.path = scene_file.path
         self.overrides = dict(overrides or {})
         self.cache = {}  # element -> parsed bsdf/texture, so shared (referenced) objects stay shared
 
@@ -525,8 +527,8 @@ class Reader:
 
     # -- the file --
     def read(self) -> Scene:
-        scene_file = self.scene_file = scenefile.read(self.path)  # its <include>s in place
-        root = scene_file.root
+        scene_file = self.scene_file
+        root = copy.deepcopy(scene_file.root)  # (substituted in place below: the file's own stays as read)
         if not root.get("version").startswith("3."):
             self.fail(root, "the root must be <scene version=\"3.x.y\"> (Mitsuba 3 format)")
         self.substitute(root, scene_file.values(self.overrides))
@@ -565,6 +567,9 @@ def uses_shape_uv(bsdf) -> bool:
     return isinstance(bsdf, Phong) and isinstance(bsdf.kd, Bitmap)
 
 
-def load_scene(path, overrides: dict[str, str] | None = None) -> Scene:
-    """Parse a Mitsuba 3 XML scene file into a `Scene`; raises WhittedError for anything unsupported."""
-    return Reader(path, overrides).read()
+def read_scene(scene, overrides: dict[str, str] | None = None) -> Scene:
+    """A Mitsuba 3 XML scene as a `Scene`: ``scene`` a file's path, or the file already parsed
+    (`whitted.scene.file.SceneFile`, its <include>s in place); raises WhittedError for anything
+    unsupported."""
+    scene_file = scene if isinstance(scene, scenefile.SceneFile) else scenefile.read(scene)
+    return Reader(scene_file, overrides).read()

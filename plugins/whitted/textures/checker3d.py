@@ -41,7 +41,7 @@ picture; "floor" gives equal cells everywhere. Cell indices are exact for |A|, |
 ``color0``, ``color1`` (differentiable) and ``scale`` (differentiable, discontinuous: it moves
 the cell edges) are exposed to ``mi.traverse``, and ``params.update()`` checks them as the XML
 loader does (colours finite and not negative, scale > 0: a value refused raises
-`whitted.params.PluginParameterError` and the texture keeps the values it had); the axes and
+`whitted.plugin.params.PluginParameterError` and the texture keeps the values it had); the axes and
 the rounding are fixed at load. In a spectral variant each colour is the spectrum Mitsuba's
 ``srgb`` upsamples it to, in a mono one its luminance (``eval_3`` gives the RGB in any variant).
 
@@ -56,7 +56,7 @@ the rounding are fixed at load. In a spectral variant each colour is the spectru
 import drjit as dr
 import mitsuba as mi
 
-from .. import params
+from ..plugin import params
 
 
 def define():
@@ -91,7 +91,7 @@ def define():
             return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
 
         def footprint_rate(self, si, footprint):
-            """Cells that a footprint of this world size covers (`whitted.footprint`)."""
+            """Cells that a footprint of this world size covers (`whitted.plugin.footprint`)."""
             return footprint / self.scale
 
         def eval_1(self, si, active=True):

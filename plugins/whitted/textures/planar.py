@@ -40,7 +40,7 @@ shape can carry it; it is meant for planes.
 ``min`` and ``max`` (as Point2f (a, b), differentiable) and the image (``image.data``, the
 bitmap's own parameters) are exposed to ``mi.traverse``; the axes are fixed at load.
 ``params.update()`` checks them as the XML loader does (min and max finite and apart in both
-coordinates, every texel finite: a value refused raises `whitted.params.PluginParameterError`
+coordinates, every texel finite: a value refused raises `whitted.plugin.params.PluginParameterError`
 and the texture keeps the values it had). Any variant: the bitmap upsamples its own texels.
 
 .. code-block:: xml
@@ -58,7 +58,7 @@ import math
 import drjit as dr
 import mitsuba as mi
 
-from .. import footprint, params
+from ..plugin import footprint, params
 from . import mapping
 
 
@@ -90,7 +90,7 @@ def define():
             self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
 
         def footprint_rate(self, si, reach):
-            """Texels that a footprint of this world size covers (`whitted.footprint`)."""
+            """Texels that a footprint of this world size covers (`whitted.plugin.footprint`)."""
             return reach * self.texels_per_unit
 
         def corners(self):

@@ -28,7 +28,7 @@ at the sphere's +y pole. The mapping ignores n.z: the front and back hemispheres
 the same image, mirrored -- that is the brief's formula, not an error here.
 
 The image's parameters (``image.data``, ``image.to_uv``) are exposed to ``mi.traverse``;
-``params.update()`` refuses texels that are not finite (`whitted.params.PluginParameterError`).
+``params.update()`` refuses texels that are not finite (`whitted.plugin.params.PluginParameterError`).
 Any variant: the bitmap upsamples its own texels.
 
 .. code-block:: xml
@@ -45,7 +45,7 @@ Any variant: the bitmap upsamples its own texels.
 import drjit as dr
 import mitsuba as mi
 
-from .. import footprint, params
+from ..plugin import footprint, params
 from . import mapping
 
 
@@ -71,7 +71,7 @@ def define():
             return mi.Point2f(s, t)
 
         def footprint_rate(self, si, reach):
-            """Texels that a footprint of this world size covers (`whitted.footprint`): on a
+            """Texels that a footprint of this world size covers (`whitted.plugin.footprint`): on a
             sphere of curvature k the normal turns k reach radians, and s = asin(n.x) / pi
             stretches a turn of n.x by 1 / (pi sqrt(1 - n.x^2)); likewise t with n.y."""
             turn = reach * footprint.curvature(si)

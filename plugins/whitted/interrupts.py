@@ -1,0 +1,144 @@
+"""Ctrl-C, which must leave no command half done.
+
+`install_interrupt_handler` (the CLI, first thing) makes SIGINT raise KeyboardInterrupt, as
+Python's own handler does, and remembers that it came (`interrupted`): an error that follows a
+Ctrl-C, such as the RuntimeError that Mitsuba's loader makes of a KeyboardInterrupt raised in a
+plugin, is the interruption, not a failure. `held_interrupts` holds SIGINT back for a block that
+must not be cut in two: the import of an extension module (Dr.Jit and Mitsuba half imported
+abort the process at exit), a C encoder writing a temporary on a thread of its own (the temporary
+would be deleted under it and written again), the renames of a command's files
+(`whitted.images.atomic`). A SIGINT inside such a block is raised as KeyboardInterrupt when it
+ends. After `finished` (the command's files are in place) SIGINT is ignored: it comes too late to
+take them back, and the command ends as it would have. `moment` is where the tests interrupt.
+
+Standard library only: every layer uses it.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+from contextlib import contextmanager
+
+
+# ---- Ctrl-C ------------------------------------------------------------------------------------
+
+
+class _Sigint:
+    held = 0          # depth of the held_interrupts blocks open (main thread)
+    pending = False   # a SIGINT came while held
+    seen = False      # a SIGINT came to this handler (since install_interrupt_handler)
+    done = False      # finished(): the command's files are in place; SIGINT is ignored
+    installed = False  # install_interrupt_handler() ran, and restore_interrupt_handler() not yet
+
+
+def _on_sigint(signum, frame):
+    _Sigint.seen = True
+    if _Sigint.done:
+        return
+    if _Sigint.held:
+        _Sigint.pending = True
+        return
+    raise KeyboardInterrupt
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+def install_interrupt_handler():
+    """Make SIGINT raise KeyboardInterrupt through whitted's handler, which remembers it; returns
+    the handler it replaced (for `restore_interrupt_handler`), or None off the main thread."""
+    if not _main_thread():
+        return None
+    _Sigint.held, _Sigint.pending, _Sigint.seen, _Sigint.done = 0, False, False, False
+    previous = signal.signal(signal.SIGINT, _on_sigint)
+    _Sigint.installed = True
+    return previous
+
+
+def restore_interrupt_handler(previous) -> None:
+    """Put back the handler `install_interrupt_handler` replaced (None: leave SIGINT ignored,
+    as the command's last act before the process exits)."""
+    if _main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN if previous is None else previous)
+        _Sigint.installed, _Sigint.done = False, False
+
+
+def interrupted() -> bool:
+    """Whether a Ctrl-C came since `install_interrupt_handler`."""
+    return _Sigint.seen
+
+
+def finished() -> None:
+    """The command's results are in place (or about to be): from here on Ctrl-C is ignored (while
+    the command's handler is installed: a library caller's Ctrl-C is left alone)."""
+    if _Sigint.installed:
+        _Sigint.done = True
+
+
+@contextmanager
+def held_interrupts():
+    """Hold SIGINT back for the block: one that comes inside it is raised as KeyboardInterrupt
+    when the block ends. Nested blocks hold until the outermost ends. Off the main thread, or
+    where SIGINT is ignored or not Python's to handle, the block runs as it is."""
+    if not _main_thread():
+        yield
+        return
+    replaced = None
+    if _Sigint.held == 0:
+        current = signal.getsignal(signal.SIGINT)
+        if current is not _on_sigint:
+            if not callable(current):
+                yield
+                return
+            replaced = current
+            signal.signal(signal.SIGINT, _on_sigint)
+    _Sigint.held += 1
+    try:
+        yield
+    finally:
+        if replaced is not None:
+            signal.signal(signal.SIGINT, replaced)  # a SIGINT pending here is still held
+        _Sigint.held -= 1
+        if _Sigint.held == 0 and _Sigint.pending:
+            _Sigint.pending = False
+            if not _Sigint.done:
+                if replaced is None or replaced is signal.default_int_handler:
+                    raise KeyboardInterrupt
+                replaced(signal.SIGINT, None)
+
+
+def interrupt_held() -> bool:
+    """Whether a SIGINT came inside the `held_interrupts` block now open."""
+    return _Sigint.pending
+
+
+_moments_met: set[str] = set()
+
+
+def moment(name: str) -> None:
+    """A named moment of a command ("start", "load", "render", "write", "commit"), where the tests
+    of Ctrl-C interrupt it: with WHITTED_TEST_INTERRUPT=NAME (or NAME+SECONDS) the process sends
+    itself a SIGINT when it first reaches NAME (or SECONDS later, from a timer thread, to land
+    inside what follows: Mitsuba's loader, a kernel's compilation, an encoder)."""
+    spec = os.environ.get("WHITTED_TEST_INTERRUPT")
+    if not spec or name in _moments_met:
+        return
+    target, _, delay = spec.partition("+")
+    if target != name:
+        return
+    _moments_met.add(name)
+    if delay:
+        timer = threading.Timer(float(delay), os.kill, (os.getpid(), signal.SIGINT))
+        timer.daemon = True
+        timer.start()
+    else:
+        os.kill(os.getpid(), signal.SIGINT)
+
+
+def raise_held_interrupt() -> None:
+    """Raise the SIGINT that a `held_interrupts` block held back (and forget it)."""
+    _Sigint.pending = False
+    raise KeyboardInterrupt
