@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +43,19 @@ def scene_xml(body: str, *, integrator: str = "", width: int = 9, height: int = 
     {body}
 </scene>
 """
+
+
+def whitted_cli(*args, cwd=None, env: dict | None = None, timeout: float = 300,
+                drop_env: tuple = ()) -> subprocess.CompletedProcess:
+    """Run the command ``whitted ARGS`` (``python -m whitted``) as a user does, in ``cwd``, with the
+    process's environment plus ``env`` and less ``drop_env``. The result has ``.seconds`` too."""
+    full_env = {k: v for k, v in os.environ.items() if k not in drop_env}
+    full_env.update(env or {})
+    started = time.perf_counter()
+    result = subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=full_env,
+                            capture_output=True, text=True, timeout=timeout)
+    result.seconds = time.perf_counter() - started
+    return result
 
 
 def write_scene(folder: Path, xml: str, name: str = "scene.xml") -> Path:

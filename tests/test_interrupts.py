@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SCENES
+from conftest import SCENES, whitted_cli
 
 BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
 
@@ -42,12 +42,9 @@ def cold_scene(folder: Path, name: str = "cold.xml") -> Path:
 
 
 def run(*args, cwd, moment=None, timeout=120):
-    env = dict(os.environ)
-    env.pop("WHITTED_TEST_INTERRUPT", None)
-    if moment is not None:
-        env["WHITTED_TEST_INTERRUPT"] = moment
-    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+    """``whitted ARGS``, interrupted at ``moment`` (None: not interrupted)."""
+    return whitted_cli(*args, cwd=cwd, timeout=timeout, drop_env=("WHITTED_TEST_INTERRUPT",),
+                       env={"WHITTED_TEST_INTERRUPT": moment} if moment is not None else None)
 
 
 def files_under(folder: Path) -> list[str]:

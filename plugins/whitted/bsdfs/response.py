@@ -106,7 +106,7 @@ class WhittedResponse:
                                self.pass_weight * factor)
 
 
-def ask(function, si, ray, active, *args):
+def dispatch_to_bsdf(function, si, ray, active, *args):
     """One virtual call of ``function(bsdf, si, active, *args)`` over the BSDFs ``ray`` hit at
     ``si`` (in scalar variants a plain call; None at a miss, where si.bsdf() would crash)."""
     if dr.is_jit_v(mi.Float):

@@ -165,7 +165,7 @@ import drjit as dr
 import mitsuba as mi
 
 from ..plugin import footprint, params
-from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, ask, local_eval_of, response_of,
+from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, dispatch_to_bsdf, local_eval_of, response_of,
                               shadow_filter_of)
 from .effects import DELTA_LIGHT, effects_of, everything
 from ..raykinds import RAY_KINDS, RayKind
@@ -477,7 +477,7 @@ def define():
                 hit = scene.ray_intersect(walk.segment, walk.active)
                 walk.cast += one_if(walk.active)
                 crossing = walk.active & hit.is_valid()
-                through = ask(shadow_filter_of, hit, walk.segment, crossing, self.units)
+                through = dispatch_to_bsdf(shadow_filter_of, hit, walk.segment, crossing, self.units)
                 if through is not None:
                     walk.transmittance = dr.select(crossing, walk.transmittance * through,
                                                    walk.transmittance)
@@ -512,24 +512,24 @@ def define():
             f is the material's local response (the brief's Phong formula, or its BSDF's eval();
             times pi in the brief's units for a delta light, whose E is then the light's
             intensity), S the shadow transmittance toward ds.p."""
-            fx, brief = self.effects, self.units == BRIEF
+            effects, brief = self.effects, self.units == BRIEF
             response_value, lit = mi.Spectrum(0.0), dr.zeros(mi.Bool, dr.width(active)) if is_jit() else False
-            if fx.phong:
+            if effects.phong:
                 # The brief's Phong formula: kd max(0, n.l) + ks max(0, r.v)^e
                 to_viewer = si.to_world(si.wi)
                 normal = si.sh_frame.n * dr.select(mi.Frame3f.cos_theta(si.wi) < 0, -1.0, 1.0)
                 n_dot_l = dr.dot(normal, ds.d)
                 term = response.albedo * n_dot_l
-                if fx.specular:
+                if effects.specular:
                     mirror_l = 2.0 * n_dot_l * normal - ds.d
                     r_dot_v = dr.maximum(dr.dot(mirror_l, to_viewer), 0.0)
                     term += response.ks * dr.power(r_dot_v, response.exponent)
                 if sampled:  # E = radiance / (pi pdf): the Lambert term kd/pi, as Mitsuba's
                     term *= dr.inv_pi
                 response_value, lit = term, response.phong & (n_dot_l > 0)
-            if fx.evaluated:
-                evaluates = active & negate(response.phong) if fx.phong else active
-                value = ask(local_eval_of, si, ray, evaluates, ds.d)
+            if effects.evaluated:
+                evaluates = active & negate(response.phong) if effects.phong else active
+                value = dispatch_to_bsdf(local_eval_of, si, ray, evaluates, ds.d)
                 if value is not None:
                     if brief and not sampled:
                         value = value * dr.pi
@@ -537,7 +537,7 @@ def define():
                     lit = dr.select(evaluates, dr.any(value > 0), lit)
             lit = active & lit
             cast = mi.UInt32(0)
-            if fx.shadows:
+            if effects.shadows:
                 visible, cast = self.shadow_transmittance(scene, si, ds.p, lit)
                 response_value = response_value * visible
             return dr.select(lit, emitted * response_value, 0.0), cast
@@ -611,15 +611,15 @@ def define():
         # ---- The local term: ambient + light from every emitter ----
         def local_term(self, scene, sampler, si, ray, response, active):
             """(radiance of the local term at si, shadow rays cast)."""
-            fx = self.effects
+            effects = self.effects
             width = dr.width(active) if is_jit() else 1
             ambient = self._ambient.of(self.ambient, si) * response.albedo if any(self.ambient) else \
                 full_width(mi.Spectrum(0.0), width)  # no ambient (Mitsuba's units): no albedo asked
             total = LightSum(index=full_width(mi.UInt32(0), width), radiance=ambient,
                              cast=full_width(mi.UInt32(0), width))
-            if fx.delta_lights:
+            if effects.delta_lights:
                 total = self.from_delta_lights(scene, si, ray, response, active, total)
-            if fx.sampled_lights:
+            if effects.sampled_lights:
                 total = self.from_sampled_lights(scene, sampler, si, ray, response, active, total)
             return total.radiance, total.cast
 
@@ -638,15 +638,15 @@ def define():
         def walk(self, scene, sampler, ray, active, with_rate: bool):
             """(radiance, texture rate or None) of the camera rays ``ray``: the tree of their
             branches walked depth first (see the class's manual)."""
-            fx = self.effects if self.effects is not None else self.prepare(scene)  # (a direct call)
-            kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, fx.passthrough),
-                                                (RayKind.REFRACTED, fx.refraction),
-                                                (RayKind.REFLECTED, fx.reflection)) if present]
+            effects = self.effects if self.effects is not None else self.prepare(scene)  # (a direct call)
+            kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, effects.passthrough),
+                                                (RayKind.REFRACTED, effects.refraction),
+                                                (RayKind.REFLECTED, effects.reflection)) if present]
             floor = self.offset_floor
             # The footprint rule's measure (`whitted.plugin.footprint`), where textures can alias
-            measuring = with_rate and fx.textures
-            sees_emitters = fx.emitters_hit or fx.environment
-            uses_sampler = fx.local and fx.sampled_lights > 0
+            measuring = with_rate and effects.textures
+            sees_emitters = effects.emitters_hit or effects.environment
+            uses_sampler = effects.local and effects.sampled_lights > 0
 
             def one_hit(walk: TreeWalk, sampler=None):
                 if measuring:  # the shading normal's derivatives give the surface's curvature
@@ -669,12 +669,12 @@ def define():
                         walk.radiance += dr.select(seen, walk.throughput * emitted, 0.0)
 
                 # ---- Ask the material (one virtual call) ----
-                response = ask(response_of, si, walk.ray, hit, self.units)
+                response = dispatch_to_bsdf(response_of, si, walk.ray, hit, self.units)
                 if response is None:  # scalar variant, a miss
                     response = WhittedResponse.none(si)
 
                 # ---- The local term ----
-                if fx.local:
+                if effects.local:
                     shaded = hit & response.shaded
                     local, shadow_rays = self.local_term(scene, sampler, si, walk.ray, response, shaded)
                     walk.radiance += dr.select(shaded, walk.throughput * local, 0.0)
@@ -685,7 +685,7 @@ def define():
                 if measuring:
                     reach, width_here = footprint.on_surface(walk.cone, si)
                     visible = hit & (dr.max(walk.throughput) >= VISIBLE)
-                    walk.rate = dr.maximum(walk.rate, ask(footprint.bsdf_rate, si, walk.ray, visible, reach))
+                    walk.rate = dr.maximum(walk.rate, dispatch_to_bsdf(footprint.bsdf_rate, si, walk.ray, visible, reach))
                     cones = {kind: footprint.bent(width_here, walk.cone.spread, si, kind != RayKind.PASSTHROUGH)
                              for kind in kinds}
 
@@ -704,7 +704,7 @@ def define():
                     children.append((child, going))
 
                 # ---- Follow the first child that goes on; keep the others pending ----
-                ordered = rank(children, fx.branches)  # the k-th going child, k = 0, 1, ...
+                ordered = rank(children, effects.branches)  # the k-th going child, k = 0, 1, ...
                 if ordered:
                     (first, follows), *kept = ordered
                     for child, where in reversed(kept):  # the second child resumes first
@@ -729,7 +729,7 @@ def define():
             # The lanes: the widest of the ray's fields and the mask (an orthographic camera's
             # rays share one direction, a width-1 ray.d; a pinhole's share one origin)
             width = max(dr.width(ray), dr.width(active)) if is_jit() else 1
-            slots = (fx.branches - 1) * (self.max_depth - 1) if fx.branches > 1 else 0
+            slots = (effects.branches - 1) * (self.max_depth - 1) if effects.branches > 1 else 0
             cone = None
             if measuring:  # a pinhole's cone: width 0, the angle to the next pixel's ray
                 spread = dr.maximum(dr.norm(ray.d_x - ray.d), dr.norm(ray.d_y - ray.d))

@@ -1,4 +1,4 @@
-"""The foundation: Phong lighting, shadows, mirrors, falloff, planar mapping, effects, variants.
+"""The integrator's foundation: Phong lighting, shadows, mirrors, falloff, and its loop part by part.
 
 Analytic scenes are 9x9 or a single row, one ray per pixel through the pixel centre, so that each
 pixel's expected value can be computed here in float64 from the camera model; the tolerances
@@ -8,14 +8,11 @@ pixel's expected value can be computed here in float64 from the camera model; th
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, render, save_failure, scene_xml, write_scene, largest_kernels
+from conftest import render, scene_xml, write_scene
 
 TAN_HALF_FOV = math.tan(math.radians(40.0) / 2)
 
@@ -133,156 +130,6 @@ def test_point_in_shadow_gets_ambient_only(tmp_path, llvm):
     cos_theta = 8.0 / math.sqrt(8.0 ** 2 + 8.0 ** 2)  # light at (0, 8, -2) seen from (0, 0, -10)
     assert np.allclose(image[4, 4], 0.2 * 0.5 + 0.5 * cos_theta, rtol=1e-6, atol=0)
     assert scene.integrator().ray_counts()["shadow"] == 0
-
-
-def _quadrant_png(path):
-    """A 2x2 PNG: top row red, green; bottom row blue, white."""
-    from whitted.images.png import write_png
-
-    pixels = np.array([[[255, 0, 0], [0, 255, 0]], [[0, 0, 255], [255, 255, 255]]], dtype=np.uint8)
-    write_png(path, pixels)
-    return path
-
-
-def test_planar_mapping_follows_the_brief_formula(tmp_path, llvm):
-    import drjit as dr
-    import mitsuba as mi
-
-    image = _quadrant_png(tmp_path / "quadrants.png")
-    tex = mi.load_dict({"type": "planar", "axes": "xz", "min": [-20.0, -60.0, 0.0], "max": [20.0, -20.0, 0.0],
-                        "image": {"type": "bitmap", "filename": str(image), "filter_type": "nearest"}})
-    points = [(-20.0, -15.0, -60.0), (20.0, -15.0, -20.0), (0.0, 3.0, -40.0), (-10.0, 0.0, -50.0),
-              (10.0, 0.0, -30.0), (30.0, 0.0, -70.0)]
-    for x, y, z in points:
-        st = tex.uv(mi.Point3f(x, y, z))
-        assert math.isclose(st.x[0], (x + 20.0) / 40.0, abs_tol=1e-6)
-        assert math.isclose(st.y[0], (z + 60.0) / 40.0, abs_tol=1e-6)
-    # t = 0 is the image's bottom row, as the brief's OpenGL texture coordinates.
-    si = dr.zeros(mi.SurfaceInteraction3f)
-    expected = {(-10.0, -50.0): [0, 0, 1], (10.0, -50.0): [1, 1, 1], (-10.0, -30.0): [1, 0, 0],
-                (10.0, -30.0): [0, 1, 0], (10.0 + 40.0, -50.0 - 40.0): [1, 1, 1]}  # repeats outside [0, 1]
-    for (x, z), colour in expected.items():
-        si.p = mi.Point3f(x, -15.0, z)
-        assert np.allclose(np.array(tex.eval(si)).ravel(), colour, atol=1e-6), (x, z)
-
-
-STAGES = sorted((SCENES / "stages").glob("*.xml"))
-
-
-@pytest.mark.parametrize("stage", STAGES, ids=[s.stem for s in STAGES])
-def test_every_stage_renders_finite_and_not_constant(stage, llvm):
-    image, _ = render(stage, width=32, height=32)
-    assert np.isfinite(image).all()
-    assert image.std() > 0.01, "the stage renders a flat image"
-    assert image.max() > 0.1
-
-
-@pytest.mark.parametrize("stage", ["04_shadows", "07_mirror_sphere", "13_tinted_shadows"])
-def test_scalar_and_llvm_variants_agree(stage, llvm):
-    # Both run the same float32 maths; LLVM fuses multiply-adds and vectorises, scalar does not,
-    # so results differ in the last bits. Within 1e-4 everywhere, except where a mirror or glass
-    # magnifies that difference onto a texture edge: there a pixel may differ by up to 1e-3.
-    scene = SCENES / "stages" / f"{stage}.xml"
-    fast, _ = render(scene, "llvm_ad_rgb", width=24, height=24)
-    slow, _ = render(scene, "scalar_rgb", width=24, height=24)
-    import whitted
-
-    whitted.register("llvm_ad_rgb")
-    difference = np.abs(fast - slow).max(axis=-1)
-    magnified = (difference > 1e-4).mean()
-    if difference.max() > 1e-3 or magnified > 0.01 or (stage == "04_shadows" and difference.max() > 1e-4):
-        folder = save_failure(f"scalar_vs_llvm_{stage}", llvm=fast, scalar=slow, difference=difference[..., None])
-        pytest.fail(f"scalar_rgb and llvm_ad_rgb differ by up to {difference.max():.2e} "
-                    f"({magnified:.1%} of pixels over 1e-4); images in {folder}")
-
-
-def test_effects_name_only_what_the_stage_has(llvm):
-    from whitted import load_file
-
-    def effects(stage):
-        scene = load_file(SCENES / "stages" / f"{stage}.xml")
-        return scene.integrator().prepare(scene)
-
-    diffuse, mirror = effects("02_diffuse"), effects("07_mirror_sphere")
-    assert not diffuse.shadows and not diffuse.reflection and not diffuse.specular
-    assert mirror.shadows and mirror.reflection and mirror.textures
-    assert not mirror.refraction and not mirror.passthrough and not mirror.tinted_shadows
-    # A scene without mirrors or shadows compiles a smaller kernel.
-    small, large = largest_kernels(SCENES / "stages" / "02_diffuse.xml",
-                                   SCENES / "stages" / "07_mirror_sphere.xml", width=8, height=8)
-    assert small < 0.6 * large, (small, large)
-
-
-def test_effects_see_textures_under_any_bsdf(tmp_path, llvm):
-    """A procedural texture on a stock diffuse, or inside a passthrough, is a texture too (only
-    bitmaps under stock BSDFs were seen)."""
-    from whitted import load_file
-
-    checker = '<texture type="checker3d" name="reflectance"/>'
-    for material in (f'<bsdf type="diffuse">{checker}</bsdf>',
-                     f'<bsdf type="passthrough"><bsdf type="diffuse">{checker}</bsdf></bsdf>'):
-        path = write_scene(tmp_path, scene_xml(
-            '<emitter type="point"><point name="position" x="0" y="2" z="0"/></emitter>'
-            f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{material}</shape>'))
-        scene = load_file(path)
-        assert scene.integrator().prepare(scene).textures, material
-    plain = write_scene(tmp_path, scene_xml('<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>'
-                                            '<bsdf type="diffuse"/></shape>'))
-    scene = load_file(plain)
-    assert not scene.integrator().prepare(scene).textures
-
-
-def test_effects_command_prints_json():
-    result = subprocess.run([sys.executable, "-m", "whitted", "effects", "--json",
-                             str(SCENES / "stages" / "04_shadows.xml")], capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
-    import json
-
-    record = json.loads(result.stdout)
-    assert record["shadows"] is True and record["reflection"] is False and record["lights"] == 1
-
-
-def _whitted(*args, env=None, cwd=None):
-    full_env = dict(os.environ, **(env or {}))
-    return subprocess.run([sys.executable, "-m", "whitted", *args], capture_output=True, text=True,
-                          env=full_env, cwd=cwd, timeout=300)
-
-
-def test_render_writes_exr_and_png_and_a_statistics_line(tmp_path):
-    out = tmp_path / "brief.exr"
-    result = _whitted("render", str(SCENES / "brief.xml"), "-o", str(out), "--size", "32x24", "--spp", "1")
-    assert result.returncode == 0, result.stderr
-    assert out.is_file() and out.with_suffix(".png").is_file()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["brief.exr", "brief.png"]  # no temporaries
-    stats = result.stdout.strip().splitlines()[-1]
-    assert stats.startswith("32x24, 1 spp, llvm_ad_rgb") and "rays: camera 768, shadow" in stats
-    from whitted.images.exr import read_exr
-
-    assert read_exr(out).shape == (24, 32, 3)
-
-
-def test_llvm_too_old_is_a_clear_error_when_llvm_is_asked_for(tmp_path):
-    result = _whitted("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "x.exr"),
-                      "--variant", "llvm_ad_rgb", env={"WHITTED_FAKE_LLVM_VERSION": "15.0.6"})
-    assert result.returncode == 2
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and "LLVM 15.0.6 is too old" in lines[0] and "libllvm19" in lines[0]
-    assert "scalar_rgb" in lines[0] and not list(tmp_path.iterdir())
-
-
-def test_llvm_too_old_falls_back_to_scalar_with_one_warning(tmp_path):
-    result = _whitted("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "x.exr"),
-                      "--size", "8x8", env={"WHITTED_FAKE_LLVM_VERSION": "15.0.6"})
-    assert result.returncode == 0, result.stderr
-    warnings = [line for line in result.stderr.splitlines() if line.startswith("whitted: warning")]
-    assert len(warnings) == 1 and "scalar_rgb" in warnings[0] and "libllvm19" in warnings[0]
-    assert "scalar_rgb" in result.stdout.splitlines()[-1]
-
-
-def test_import_whitted_loads_neither_mitsuba_nor_drjit():
-    code = "import sys, whitted; print('mitsuba' in sys.modules or 'drjit' in sys.modules)"
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
-    assert result.returncode == 0 and result.stdout.strip() == "False"
 
 
 # ---- The integrator's loop, part by part ---------------------------------------------------------

@@ -7,22 +7,16 @@ Each test runs the CLI in a subprocess (as a user meets it) or `whitted.scene.fi
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import SCENES
+from conftest import SCENES, whitted_cli
 
 BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
 ENGINES = ["mitsuba", "reference"]
 
-
-def whitted(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
 
 
 def one_error_line(result) -> str:
@@ -64,7 +58,7 @@ def test_a_sensor_pulled_in_by_include_renders_as_the_scene_written_whole(engine
     whole.write_text(BRIEF)
     included = brief_with_included_sensor(tmp_path)
     for scene in (whole, included):
-        result = whitted("render", scene, "--size", "16x12", "--engine", engine,
+        result = whitted_cli("render", scene, "--size", "16x12", "--engine", engine,
                          "-o", tmp_path / f"{scene.stem}.exr", cwd=tmp_path)
         assert result.returncode == 0, result.stderr
     assert np.array_equal(read_exr(tmp_path / "whole.exr"), read_exr(tmp_path / "main.exr"))
@@ -76,14 +70,14 @@ def test_an_included_file_is_found_from_another_working_folder(tmp_path):
     scene = brief_with_included_sensor(tmp_path)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    result = whitted("render", scene, "--size", "8x8", "-o", elsewhere / "x.exr", cwd=elsewhere)
+    result = whitted_cli("render", scene, "--size", "8x8", "-o", elsewhere / "x.exr", cwd=elsewhere)
     assert result.returncode == 0, result.stderr
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_missing_include_is_one_line_naming_it(engine, tmp_path):
     scene = brief_with_included_sensor(tmp_path, include="parts/no_such_sensor.xml")
-    line = one_error_line(whitted("render", scene, "--size", "8x8", "--engine", engine,
+    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "--engine", engine,
                                   "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "main.xml" in line and '<include filename="parts/no_such_sensor.xml">' in line
     assert "not found" in line and "no <sensor>" not in line
@@ -93,7 +87,7 @@ def test_a_missing_include_is_one_line_naming_it(engine, tmp_path):
 def test_an_include_that_includes_itself_is_one_line(tmp_path):
     scene = tmp_path / "loop.xml"
     scene.write_text(BRIEF.replace("<sensor", '<include filename="loop.xml"/><sensor', 1))
-    line = one_error_line(whitted("render", scene, "--size", "8x8", "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "loop.xml" in line and "nest more than 15" in line
 
 
@@ -102,14 +96,14 @@ def test_an_included_folder_is_one_line_saying_so(tmp_path):
     start, end = element(BRIEF, "sensor")
     scene = tmp_path / "main.xml"
     scene.write_text(BRIEF[:start] + '<include filename="parts"/>' + BRIEF[end:])
-    line = one_error_line(whitted("render", scene, "--size", "8x8", "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "is a folder" in line and "not found" not in line
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_folder_given_as_the_scene_is_one_line_saying_so(engine, tmp_path):
     (tmp_path / "scene.xml").mkdir()
-    line = one_error_line(whitted("render", tmp_path / "scene.xml", "--engine", engine,
+    line = one_error_line(whitted_cli("render", tmp_path / "scene.xml", "--engine", engine,
                                   "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "scene.xml: is a folder, not a scene file" in line
 
@@ -119,7 +113,7 @@ def test_a_folder_given_as_a_texture_is_one_line_saying_so(engine, tmp_path):
     (tmp_path / "floor.png").mkdir()
     scene = tmp_path / "scene.xml"
     scene.write_text(BRIEF.replace(f'"{SCENES}/textures/floor.png"', '"floor.png"'))
-    line = one_error_line(whitted("render", scene, "--size", "8x8", "--engine", engine,
+    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "--engine", engine,
                                   "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "floor.png" in line and "is a folder" in line and "not found" not in line
 
@@ -138,7 +132,7 @@ def literal_sample_count(folder: Path) -> Path:
 def test_spp_renders_a_literal_sample_count_in_both_engines_alike(engine, tmp_path):
     """Before, the reference rendered 4 spp silently and the Mitsuba engine refused (an unused
     parameter). Now both render 9, as mi.render(scene, spp=9) does."""
-    result = whitted("render", literal_sample_count(tmp_path), "--spp", "9", "--size", "8x8",
+    result = whitted_cli("render", literal_sample_count(tmp_path), "--spp", "9", "--size", "8x8",
                      "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().splitlines()[-1].startswith("8x8, 9 spp")
@@ -147,7 +141,7 @@ def test_spp_renders_a_literal_sample_count_in_both_engines_alike(engine, tmp_pa
 
 def test_a_define_of_a_default_used_nowhere_is_the_same_line_in_both_engines(tmp_path):
     scene = literal_sample_count(tmp_path)
-    lines = [one_error_line(whitted("render", scene, "-D", "spp=9", "--size", "8x8", "--engine", engine,
+    lines = [one_error_line(whitted_cli("render", scene, "-D", "spp=9", "--size", "8x8", "--engine", engine,
                                     "-o", tmp_path / "x.exr", cwd=tmp_path)) for engine in ENGINES]
     assert lines[0] == lines[1]
     assert '<default name="spp"> is used nowhere' in lines[0] and "'9'" in lines[0]
@@ -155,7 +149,7 @@ def test_a_define_of_a_default_used_nowhere_is_the_same_line_in_both_engines(tmp
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_non_square_spp_says_it_renders_the_next_square(engine, tmp_path):
-    result = whitted("render", SCENES / "brief.xml", "--spp", "5", "--size", "8x8", "--engine", engine,
+    result = whitted_cli("render", SCENES / "brief.xml", "--spp", "5", "--size", "8x8", "--engine", engine,
                      "-o", tmp_path / "x.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert result.stderr.strip().splitlines() == [
@@ -167,7 +161,7 @@ def test_a_non_square_spp_says_it_renders_the_next_square(engine, tmp_path):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_define_that_is_not_a_number_names_the_define(engine, tmp_path):
     """Before: "not a number: '$spp'". Now the line names the -D that made it so, in both engines."""
-    line = one_error_line(whitted("render", SCENES / "brief.xml", "-D", "spp=abc", "--size", "8x8",
+    line = one_error_line(whitted_cli("render", SCENES / "brief.xml", "-D", "spp=abc", "--size", "8x8",
                                   "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path))
     assert "sample_count" in line and "-D spp=abc" in line and "not a number" in line
 

@@ -14,14 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, scene_xml, write_scene
+from conftest import ROOT, SCENES, scene_xml, whitted_cli, write_scene
 
 STAGE = SCENES / "stages" / "04_shadows.xml"
 
-
-def whitted(*args, cwd, env=None):
-    return subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], capture_output=True,
-                          text=True, cwd=cwd, env=dict(os.environ, **(env or {})), timeout=300)
 
 
 def last_line(result) -> str:
@@ -30,7 +26,7 @@ def last_line(result) -> str:
 
 
 def test_define_sets_any_default_of_the_scene(tmp_path):
-    result = whitted("render", STAGE, "-D", "width=20", "-D", "height=10", "-D", "spp=4",
+    result = whitted_cli("render", STAGE, "-D", "width=20", "-D", "height=10", "-D", "spp=4",
                      "-o", tmp_path / "d.exr", cwd=tmp_path)
     assert last_line(result).startswith("20x10, 4 spp")
 
@@ -38,14 +34,14 @@ def test_define_sets_any_default_of_the_scene(tmp_path):
 def test_threads_option_renders_the_same_image(tmp_path):
     from whitted.images.exr import read_exr
 
-    one = whitted("render", STAGE, "--size", "16x16", "-t", "1", "-o", tmp_path / "one.exr", cwd=tmp_path)
-    two = whitted("render", STAGE, "--size", "16x16", "-t", "2", "-o", tmp_path / "two.exr", cwd=tmp_path)
+    one = whitted_cli("render", STAGE, "--size", "16x16", "-t", "1", "-o", tmp_path / "one.exr", cwd=tmp_path)
+    two = whitted_cli("render", STAGE, "--size", "16x16", "-t", "2", "-o", tmp_path / "two.exr", cwd=tmp_path)
     assert one.returncode == two.returncode == 0, one.stderr + two.stderr
     assert np.array_equal(read_exr(tmp_path / "one.exr"), read_exr(tmp_path / "two.exr"))
 
 
 def test_version_names_whitted_mitsuba_and_drjit(tmp_path):
-    result = whitted("--version", cwd=tmp_path)
+    result = whitted_cli("--version", cwd=tmp_path)
     assert result.returncode == 0
     import drjit
     import mitsuba
@@ -57,12 +53,12 @@ def test_several_scenes_in_one_call_each_to_its_own_file(tmp_path):
     out = tmp_path / "renders"
     out.mkdir()
     scenes = [SCENES / "stages" / "02_diffuse.xml", SCENES / "stages" / "03_specular.xml"]
-    result = whitted("render", *scenes, "--size", "8x8", "-o", out, cwd=tmp_path)
+    result = whitted_cli("render", *scenes, "--size", "8x8", "-o", out, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert sorted(p.name for p in out.iterdir()) == ["02_diffuse.exr", "02_diffuse.png",
                                                      "03_specular.exr", "03_specular.png"]
     assert result.stdout.count("8x8, 1 spp") == 2
-    refused = whitted("render", *scenes, "-o", tmp_path / "one.exr", cwd=tmp_path)
+    refused = whitted_cli("render", *scenes, "-o", tmp_path / "one.exr", cwd=tmp_path)
     assert refused.returncode == 2 and "names an existing folder" in refused.stderr
 
 
@@ -82,21 +78,21 @@ RES_SCENE = """<scene version="3.0.0">
 def test_size_sets_resx_and_resy_where_a_scene_names_them_so(tmp_path):
     scene = tmp_path / "res.xml"
     scene.write_text(RES_SCENE.format(sampler="stratified", jitter='<boolean name="jitter" value="false"/>'))
-    result = whitted("render", scene, "--size", "12x6", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    result = whitted_cli("render", scene, "--size", "12x6", "-o", tmp_path / "r.exr", cwd=tmp_path)
     assert last_line(result).startswith("12x6, 4 spp")
 
 
 def test_spp_renders_a_scene_whose_sample_count_is_a_literal(tmp_path):
     scene = tmp_path / "res.xml"
     scene.write_text(RES_SCENE.format(sampler="stratified", jitter='<boolean name="jitter" value="false"/>'))
-    result = whitted("render", scene, "--spp", "9", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    result = whitted_cli("render", scene, "--spp", "9", "-o", tmp_path / "r.exr", cwd=tmp_path)
     assert "32x16, 9 spp" in last_line(result) and f"camera {32 * 16 * 9}" in last_line(result)
 
 
 def test_aa_with_an_independent_sampler_says_what_it_renders(tmp_path):
     scene = tmp_path / "res.xml"
     scene.write_text(RES_SCENE.format(sampler="independent", jitter=""))
-    result = whitted("render", scene, "--aa", "3", "-o", tmp_path / "r.exr", cwd=tmp_path)
+    result = whitted_cli("render", scene, "--aa", "3", "-o", tmp_path / "r.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     warning = result.stderr.strip().splitlines()
     assert len(warning) == 1 and "IndependentSampler" in warning[0] and "sub-cell centres" in warning[0]
@@ -106,7 +102,7 @@ def test_aa_with_an_independent_sampler_says_what_it_renders(tmp_path):
 def test_exr_header_says_what_made_the_image(tmp_path):
     from whitted.images.exr import read_exr_header
 
-    result = whitted("render", STAGE, "--size", "8x8", "-o", tmp_path / "m.exr", cwd=tmp_path)
+    result = whitted_cli("render", STAGE, "--size", "8x8", "-o", tmp_path / "m.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     header = read_exr_header(tmp_path / "m.exr")
     assert header["whitted:scene"] == str(STAGE.resolve())
@@ -114,7 +110,7 @@ def test_exr_header_says_what_made_the_image(tmp_path):
     assert header["whitted:spp"] == "1" and header["whitted:variant"] in ("llvm_ad_rgb", "cuda_ad_rgb")
     assert "mitsuba 3." in header["whitted:versions"] and float(header["whitted:render_seconds"]) > 0
     assert header["software"].startswith("whitted-mitsuba")
-    path_run = whitted("render", STAGE, "--size", "8x8", "--integrator", "path:max_depth=3",
+    path_run = whitted_cli("render", STAGE, "--size", "8x8", "--integrator", "path:max_depth=3",
                        "-o", tmp_path / "p.exr", cwd=tmp_path)
     assert path_run.returncode == 0, path_run.stderr
     assert read_exr_header(tmp_path / "p.exr")["whitted:integrator"] == "path"
@@ -204,7 +200,7 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
     env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     args = (["compare", "a.exr", "b.exr"] if command == "compare"
             else ["study", STAGE, "--size", "8x8", "--out", tmp_path / "study"])
-    result = whitted(*args, cwd=tmp_path, env=env)
+    result = whitted_cli(*args, cwd=tmp_path, env=env)
     assert result.returncode == 2, result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "flip-evaluator" in lines[0] and "pip install" in lines[0]
@@ -245,7 +241,7 @@ def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_w
 
 
 def test_a_render_that_cannot_fit_in_memory_is_refused_before_rendering(tmp_path):
-    result = whitted("render", STAGE, "--size", "4096x4096", "--aa", "4", "-o", tmp_path / "big.exr",
+    result = whitted_cli("render", STAGE, "--size", "4096x4096", "--aa", "4", "-o", tmp_path / "big.exr",
                      cwd=tmp_path, env={"WHITTED_FAKE_AVAILABLE_MEMORY": str(1 << 30)})
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
@@ -348,7 +344,7 @@ def test_an_aov_render_writes_every_aov_channel_and_no_png_where_there_is_no_rgb
     """Before: write_png failed ("Cannot handle this data type"), and a comma could not be given.
     The depth AOV is a distance, the normals have length 1 where the pixel's one ray hits."""
     (tmp_path / "x.png").write_bytes(b"an older png of another image")
-    result = whitted("render", SCENES / "brief.xml", "--size", "12x12", "--spp", "1",
+    result = whitted_cli("render", SCENES / "brief.xml", "--size", "12x12", "--spp", "1",
                      "--integrator", "aov:aovs=dd.y:depth,nn:sh_normal", "-o", tmp_path / "x.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert exr_channel_names(tmp_path / "x.exr") == {"dd.y.T", "nn.X", "nn.Y", "nn.Z"}
@@ -367,7 +363,7 @@ def test_an_aov_integrator_with_a_nested_one_writes_rgb_to_the_png_and_every_cha
     end = brief.index("</integrator>") + len("</integrator>")
     scene.write_text(brief[:start] + '<integrator type="aov"><string name="aovs" value="dd.y:depth,nn:sh_normal"/>'
                      '<integrator type="direct" name="colour"/></integrator>' + brief[end:])
-    result = whitted("render", scene, "--size", "12x12", "-o", tmp_path / "a.exr", cwd=tmp_path)
+    result = whitted_cli("render", scene, "--size", "12x12", "-o", tmp_path / "a.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert exr_channel_names(tmp_path / "a.exr") == {"R", "G", "B", "dd.y.T", "nn.X", "nn.Y", "nn.Z"}
     from whitted.images.exr import read_exr
@@ -390,7 +386,7 @@ def read_png(path):
 def test_a_stock_integrator_on_the_briefs_point_light_says_why_it_is_dark(tmp_path):
     from whitted.images.exr import read_exr
 
-    result = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
+    result = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
                      "-o", tmp_path / "p.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     warning = result.stderr.strip().splitlines()
@@ -405,8 +401,8 @@ def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(
     ambient term; measured 0.90 at 16x16). The EXR says the factor."""
     from whitted.images.exr import read_exr, read_exr_header
 
-    brief = whitted("render", SCENES / "brief.xml", "--size", "16x16", "-o", tmp_path / "w.exr", cwd=tmp_path)
-    path = whitted("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
+    brief = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "-o", tmp_path / "w.exr", cwd=tmp_path)
+    path = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
                    "--physical-light", "-o", tmp_path / "p.exr", cwd=tmp_path)
     assert brief.returncode == path.returncode == 0, brief.stderr + path.stderr
     assert path.stderr == ""
@@ -416,10 +412,10 @@ def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(
 
 
 def test_physical_light_is_refused_where_there_is_no_brief_light_to_scale(tmp_path):
-    no_integrator = whitted("render", STAGE, "--size", "8x8", "--physical-light", "-o", tmp_path / "a.exr",
+    no_integrator = whitted_cli("render", STAGE, "--size", "8x8", "--physical-light", "-o", tmp_path / "a.exr",
                             cwd=tmp_path)
     assert no_integrator.returncode == 2 and "--integrator" in no_integrator.stderr
-    mitsuba_units = whitted("render", SCENES / "mitsuba" / "cornell_box.xml", "--size", "8x8", "--integrator",
+    mitsuba_units = whitted_cli("render", SCENES / "mitsuba" / "cornell_box.xml", "--size", "8x8", "--integrator",
                             "path", "--physical-light", "-o", tmp_path / "b.exr", cwd=tmp_path)
     assert mitsuba_units.returncode == 2 and "none to scale" in mitsuba_units.stderr
     assert not list(tmp_path.iterdir())
@@ -428,12 +424,12 @@ def test_physical_light_is_refused_where_there_is_no_brief_light_to_scale(tmp_pa
 # ---- Options against -D ----------------------------------------------------------------------------
 
 def test_a_define_and_an_option_that_agree_render(tmp_path):
-    result = whitted("render", STAGE, "-D", "width=12", "--size", "12x6", "-o", tmp_path / "a.exr", cwd=tmp_path)
+    result = whitted_cli("render", STAGE, "-D", "width=12", "--size", "12x6", "-o", tmp_path / "a.exr", cwd=tmp_path)
     assert last_line(result).startswith("12x6, 1 spp")
 
 
 def test_the_help_says_that_a_define_may_not_contradict_an_option(tmp_path):
-    result = whitted("render", "--help", cwd=tmp_path)
+    result = whitted_cli("render", "--help", cwd=tmp_path)
     assert result.returncode == 0 and result.stderr == ""
     text = " ".join(result.stdout.split())
     assert "may not contradict --size, --spp, --aa or --max-depth" in text
@@ -448,7 +444,7 @@ def test_the_help_says_that_a_define_may_not_contradict_an_option(tmp_path):
     ([], ["required: command"]),
 ])
 def test_a_mistake_in_the_options_is_one_line_and_exit_2(args, words, tmp_path):
-    result = whitted(*args, cwd=tmp_path)
+    result = whitted_cli(*args, cwd=tmp_path)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("whitted: error: "), result.stderr
@@ -457,7 +453,7 @@ def test_a_mistake_in_the_options_is_one_line_and_exit_2(args, words, tmp_path):
 
 
 def test_help_is_still_the_full_usage(tmp_path):
-    result = whitted("--help", cwd=tmp_path)
+    result = whitted_cli("--help", cwd=tmp_path)
     assert result.returncode == 0 and result.stdout.startswith("usage: whitted")
     assert "render" in result.stdout and "effects" in result.stdout
 
@@ -465,7 +461,7 @@ def test_help_is_still_the_full_usage(tmp_path):
 # ---- effects ---------------------------------------------------------------------------------------
 
 def test_effects_takes_several_scenes_and_says_the_supersampling(tmp_path):
-    result = whitted("effects", SCENES / "brief.xml", STAGE, cwd=tmp_path)
+    result = whitted_cli("effects", SCENES / "brief.xml", STAGE, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     brief, stage = result.stdout.strip().splitlines()
     assert brief.startswith(f"{SCENES / 'brief.xml'}: ") and "supersampling on, 4 samples per pixel" in brief
@@ -473,7 +469,7 @@ def test_effects_takes_several_scenes_and_says_the_supersampling(tmp_path):
 
 
 def test_effects_takes_defines(tmp_path):
-    result = whitted("effects", SCENES / "brief.xml", "-D", "spp=1", "--json", cwd=tmp_path)
+    result = whitted_cli("effects", SCENES / "brief.xml", "-D", "spp=1", "--json", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     import json
 
@@ -486,7 +482,7 @@ def test_effects_of_a_stock_integrator_scene_says_what_whitted_would_simulate(tm
     stage = STAGE.read_text()
     start, end = stage.index("<integrator"), stage.index("</integrator>") + len("</integrator>")
     scene.write_text(stage[:start] + '<integrator type="path"/>' + stage[end:])
-    result = whitted("effects", scene, cwd=tmp_path)
+    result = whitted_cli("effects", scene, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     line = result.stdout.strip()
     assert "shadows" in line and "the scene's integrator is path" in line
@@ -500,7 +496,7 @@ def test_a_mistake_in_the_last_of_several_scenes_is_found_before_any_render(tmp_
     bad.write_text(STAGE.read_text().replace('value="$spp"', 'value="$spp_count"'))
     out = tmp_path / "renders"
     out.mkdir()
-    result = whitted("render", STAGE, bad, "--size", "8x8", "-o", out, cwd=tmp_path)
+    result = whitted_cli("render", STAGE, bad, "--size", "8x8", "-o", out, cwd=tmp_path)
     assert result.returncode == 2 and "bad.xml" in result.stderr and "spp_count" in result.stderr
     assert result.stdout == "" and not list(out.iterdir())
 

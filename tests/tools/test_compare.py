@@ -20,7 +20,7 @@ from whitted.errors import WhittedError
 from whitted.images.exr import encode_exr
 from whitted.images.png import read_png
 
-PLUGINS = Path(__file__).resolve().parents[1] / "plugins"
+PLUGINS = Path(__file__).resolve().parents[2] / "plugins"
 
 
 def gradient(height=16, width=24) -> np.ndarray:
@@ -128,10 +128,16 @@ def test_not_an_rgb_image():
 
 # ---- Files -------------------------------------------------------------------------------------
 
-def test_compare_files(tmp_path):
+def test_compare_files_reads_both_files_and_scores_what_differs(tmp_path):
     a = exr(tmp_path, "a.exr", gradient())
-    metrics = compare_files(a, exr(tmp_path, "b.exr", gradient()))
-    assert metrics["rmse"] == 0 and metrics["flip_mean"] == 0
+    same = compare_files(a, exr(tmp_path, "same.exr", gradient()))
+    assert same["rmse"] == 0 and same["flip_mean"] == 0
+    darker = gradient() * 0.5
+    metrics = compare_files(a, exr(tmp_path, "b.exr", darker))
+    direct = compare_images(gradient().astype(np.float32), darker.astype(np.float32))  # as the EXRs hold them
+    assert all(metrics[key] == direct[key] for key in METRICS)  # the files' images, in the order given
+    expected_rmse = float(np.sqrt(np.mean((gradient() * 0.5) ** 2)))
+    assert abs(metrics["rmse"] - expected_rmse) < 1e-6 and metrics["flip_mean"] > 0.05
 
 
 def test_compare_files_errors_name_the_file(tmp_path):

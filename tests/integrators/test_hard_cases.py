@@ -34,7 +34,7 @@ from whitted.images.exr import encode_exr
 from whitted.images.textures import read_texture
 from whitted.render import render_file
 
-ROOT = Path(__file__).resolve().parent.parent
+from conftest import ROOT  # noqa: E402  (the repository root)
 HARD = ROOT / "scenes" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
 SIZE = 33          # the scenes' own default size; their comments name pixels at 33 x 33

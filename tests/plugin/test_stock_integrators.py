@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import SCENES, scene_xml, write_scene
+from conftest import SCENES, scene_xml, whitted_cli, write_scene
 
 ALL_SCENES = sorted(SCENES.rglob("*.xml"))
 STOCK = {
@@ -106,10 +106,6 @@ def test_a_stock_scene_renders_the_same_after_scenes_with_our_plugins(tmp_path):
     assert fresh_image.std() > 0
     assert np.array_equal(fresh_image, after_image)  # bit for bit
 
-
-def whitted_cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "whitted", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=300)
 
 
 def test_render_a_scene_whose_integrator_is_a_stock_one(tmp_path):

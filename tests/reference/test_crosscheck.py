@@ -31,7 +31,7 @@ from whitted.images.textures import read_texture
 from whitted.images.save import save_render
 from whitted.render import render_file
 
-ROOT = Path(__file__).resolve().parent.parent
+from conftest import ROOT  # noqa: E402  (the repository root)
 SCENES = ROOT / "scenes"
 FAILURES = ROOT / "out" / "test-failures" / "crosscheck"
 SIZE = 64
@@ -155,7 +155,7 @@ def test_the_reference_refuses_in_one_line_what_it_does_not_model(path):
 def test_every_scene_the_reference_refuses_is_checked_against_mitsubas_integrators():
     """Each scene of scenes/mitsuba/ is named (by its file name) in a test file that checks it
     against Mitsuba's own integrators: no shipped scene goes unchecked."""
-    checks = "".join((ROOT / "tests" / name).read_text()
+    checks = "".join((ROOT / "tests" / "integrators" / name).read_text()
                      for name in ("test_against_mitsuba.py", "test_mitsuba_hard_cases.py"))
     unchecked = [scene_id(path) for path in MITSUBA_SCENE_FILES if path.stem not in checks]
     assert MITSUBA_SCENE_FILES and not unchecked, unchecked

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SCENES
+from conftest import SCENES, whitted_cli
 
 BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
 STAGE = (SCENES / "stages" / "04_shadows.xml").read_text()
@@ -171,21 +171,15 @@ OPTION_CASES = [
 ]
 
 
-def run_cli(*args, cwd, env=None, timeout=60):
-    started = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "whitted", *args], cwd=cwd, capture_output=True, text=True,
-                            env=dict(os.environ, **(env or {})), timeout=timeout)
-    return result, time.perf_counter() - started
 
-
-def assert_clean_error(result, seconds, words):
+def assert_clean_error(result, words):
     assert result.returncode == 2, (result.returncode, result.stderr)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, f"expected one line on stderr, got: {result.stderr!r}"
     assert lines[0].startswith("whitted: error: ") and "Traceback" not in result.stderr
     for word in words:
         assert word in lines[0], f"{word!r} missing from: {lines[0]}"
-    assert seconds < 20
+    assert result.seconds < 20
 
 
 def prepared_folder(tmp_path: Path) -> dict[str, bytes]:
@@ -210,8 +204,8 @@ def test_bad_scene_is_one_line_and_exit_2_and_writes_nothing(case, tmp_path):
     out.mkdir()
     before = prepared_folder(out)
     size = [] if name in ("resolution_zero", "film_too_large") else ["--size", "16x16"]
-    result, seconds = run_cli("render", str(scene), "-o", str(out / "keep.exr"), *size, *extra, cwd=tmp_path)
-    assert_clean_error(result, seconds, words + (["scene.xml"] if text is not None else []))
+    result = whitted_cli("render", str(scene), "-o", str(out / "keep.exr"), *size, *extra, cwd=tmp_path)
+    assert_clean_error(result, words + (["scene.xml"] if text is not None else []))
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
@@ -219,9 +213,9 @@ def test_bad_scene_is_one_line_and_exit_2_and_writes_nothing(case, tmp_path):
 def test_bad_option_is_one_line_and_exit_2_and_writes_nothing(case, tmp_path):
     name, args, words = case
     before = prepared_folder(tmp_path)
-    result, seconds = run_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "keep.exr"),
+    result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "keep.exr"),
                               *args, cwd=tmp_path)
-    assert_clean_error(result, seconds, words)
+    assert_clean_error(result, words)
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
 
 
@@ -231,27 +225,27 @@ def test_bad_option_is_one_line_and_exit_2_and_writes_nothing(case, tmp_path):
     ("/proc/out.exr", ["/proc", "not writable"]),
 ], ids=["output_folder_missing", "output_unknown_extension", "output_unwritable"])
 def test_bad_output_path_is_refused_before_rendering(output, words, tmp_path):
-    result, seconds = run_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", output, cwd=tmp_path)
-    assert_clean_error(result, seconds, words)
+    result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", output, cwd=tmp_path)
+    assert_clean_error(result, words)
     assert not list(tmp_path.iterdir())
 
 
 def test_cuda_without_a_gpu_is_a_clear_error_or_renders_where_there_is_one(tmp_path):
     import drjit as dr
 
-    result, seconds = run_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "c.exr"),
+    result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "c.exr"),
                               "--size", "16x16", "--variant", "cuda_ad_rgb", cwd=tmp_path, timeout=300)
     if dr.has_backend(dr.JitBackend.CUDA):
         assert result.returncode == 0 and (tmp_path / "c.png").is_file()
     else:
-        assert_clean_error(result, seconds, ["cuda_ad_rgb", "cannot run", "GPU"])
+        assert_clean_error(result, ["cuda_ad_rgb", "cannot run", "GPU"])
         assert not list(tmp_path.iterdir())
 
 
 def test_llvm_too_old_is_refused_before_any_kernel(tmp_path):
-    result, seconds = run_cli("render", str(SCENES / "brief.xml"), "-o", str(tmp_path / "x.exr"),
+    result = whitted_cli("render", str(SCENES / "brief.xml"), "-o", str(tmp_path / "x.exr"),
                               "--variant", "llvm_ad_rgb", cwd=tmp_path, env={"WHITTED_FAKE_LLVM_VERSION": "16.0.6"})
-    assert_clean_error(result, seconds, ["LLVM 16.0.6 is too old", "libllvm19", "scalar_rgb"])
+    assert_clean_error(result, ["LLVM 16.0.6 is too old", "libllvm19", "scalar_rgb"])
 
 
 def test_scene_without_a_light_renders_ambient_only_and_says_so(tmp_path):
@@ -259,7 +253,7 @@ def test_scene_without_a_light_renders_ambient_only_and_says_so(tmp_path):
     dark = STAGE[:start] + STAGE[STAGE.index("</emitter>") + len("</emitter>"):]
     scene = tmp_path / "dark.xml"
     scene.write_text(dark)
-    result, _ = run_cli("render", str(scene), "-o", str(tmp_path / "dark.exr"), "--size", "16x16", cwd=tmp_path)
+    result = whitted_cli("render", str(scene), "-o", str(tmp_path / "dark.exr"), "--size", "16x16", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     warnings = result.stderr.strip().splitlines()
     assert len(warnings) == 1 and "no light" in warnings[0] and "ambient" in warnings[0]
@@ -294,9 +288,9 @@ def test_bad_scene_for_the_reference_is_one_line_and_exit_2(case, tmp_path):
     name, text, words = case
     scene = tmp_path / "scene.xml"
     scene.write_text(text)
-    result, seconds = run_cli("render", str(scene), "--engine", "reference", "--size", "8x8",
+    result = whitted_cli("render", str(scene), "--engine", "reference", "--size", "8x8",
                               "-o", str(tmp_path / "out.exr"), cwd=tmp_path)
-    assert_clean_error(result, seconds, words + ["scene.xml"])
+    assert_clean_error(result, words + ["scene.xml"])
     assert not (tmp_path / "out.exr").exists()
 
 
@@ -316,9 +310,9 @@ def test_a_full_disk_is_one_line_and_leaves_no_file(tmp_path):
     (tmp_path / "site" / "sitecustomize.py").write_text(FULL_DISK)
     before = prepared_folder(tmp_path)
     env = {"PYTHONPATH": f"{tmp_path / 'site'}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    result, seconds = run_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "--size", "16x16",
+    result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "--size", "16x16",
                               "-o", str(tmp_path / "keep.exr"), cwd=tmp_path, env=env)
-    assert_clean_error(result, seconds, ["keep.exr", "cannot write the output", "No space left on device"])
+    assert_clean_error(result, ["keep.exr", "cannot write the output", "No space left on device"])
     assert "/." not in result.stderr  # no temporary's name
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
 
@@ -332,9 +326,9 @@ def test_a_really_full_disk_is_one_line_and_leaves_no_file(tmp_path):
     if mounted.returncode != 0:
         pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.strip()}")
     try:
-        result, seconds = run_cli("render", str(SCENES / "brief.xml"), "--size", "256x256",
+        result = whitted_cli("render", str(SCENES / "brief.xml"), "--size", "256x256",
                                   "-o", str(disk / "x.exr"), cwd=tmp_path)
-        assert_clean_error(result, seconds, ["x.exr", "No space left on device"])
+        assert_clean_error(result, ["x.exr", "No space left on device"])
         assert not list(disk.iterdir())
     finally:
         subprocess.run(["umount", str(disk)], capture_output=True)

@@ -9,7 +9,6 @@
 from __future__ import annotations
 
 import math
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -23,9 +22,6 @@ from whitted.images.png import write_png
 from whitted.reference import read_scene, render
 from whitted.reference.textures import Bitmap, Spheremap
 from whitted.reference.trace import Hit, Tracer, fresnel, hit_at, intersect
-
-PLUGINS = Path(__file__).resolve().parents[1] / "plugins"
-
 
 def scene_xml(body: str, integrator: str = '<integrator type="whitted"/>', width=1, height=1, spp=1,
               fov=10.0, fov_axis="x", camera='origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"') -> str:
@@ -53,17 +49,6 @@ def hit(ns, p=None):
     ns = np.asarray(ns, float)
     p = np.zeros_like(ns) if p is None else np.asarray(p, float)
     return Hit(p, -ns, ns, ns, np.zeros((len(ns), 2)))
-
-
-# ---- Isolation ---------------------------------------------------------------------------------
-
-def test_reference_imports_no_mitsuba():
-    code = ("import sys, whitted.reference\n"
-            "bad = ['mitsuba', 'drjit', 'whitted.bsdfs', 'whitted.textures', 'whitted.integrators']\n"
-            "print(','.join(m for m in bad if m in sys.modules))")
-    env = dict(os.environ, PYTHONPATH=str(PLUGINS))
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == ""
 
 
 # ---- Analytic checks of the reference alone ----------------------------------------------------

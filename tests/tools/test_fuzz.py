@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from conftest import SCENES
+from conftest import SCENES, whitted_cli
 
 CASES = int(os.environ.get("WHITTED_FUZZ_CASES", "240"))
 EXTREMES = ["0", "-1", "1e-30", "1e30", "nan", "inf", "-inf", "4294967297", "0.5", "abc", ""]
@@ -81,8 +81,7 @@ def make_case(index: int, folder: Path) -> tuple[Path, str]:
 
 def run_case(path: Path):
     out = path.with_suffix(".exr")
-    result = subprocess.run([sys.executable, "-m", "whitted", "render", str(path), "-o", str(out),
-                             "--size", "8x8"], capture_output=True, text=True, timeout=300)
+    result = whitted_cli("render", path, "-o", out, "--size", "8x8")
     return result, out
 
 
@@ -145,8 +144,7 @@ def test_mutated_defines_end_in_an_image_or_one_line_naming_the_parameter(tmp_pa
     def run(indexed):
         index, (scene, args) = indexed
         out = tmp_path / f"define_{index:03d}.exr"
-        return subprocess.run([sys.executable, "-m", "whitted", "render", str(scene), "-o", str(out), *args],
-                              capture_output=True, text=True, timeout=300), out
+        return whitted_cli("render", scene, "-o", out, *args), out
 
     with ThreadPoolExecutor(max_workers=2) as pool:
         outcomes = list(pool.map(run, enumerate(cases)))

@@ -22,13 +22,11 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, largest_kernels, render, save_failure, scene_xml, write_scene
+from conftest import ROOT, SCENES, largest_kernels, render, save_failure, scene_xml, whitted_cli, write_scene
 
 RECORD = ROOT / "tests" / "data" / "brief_units_images.npz"
 MOVED, MOVED_SHARE = 1e-5, 0.005   # a value moved (relative); the share of moved values that is a change
@@ -251,9 +249,10 @@ def test_a_scene_compiles_light_sampling_only_when_it_has_a_light_to_sample(tmp_
 
 
 def test_effects_command_prints_the_sections_as_json():
-    result = subprocess.run([sys.executable, "-m", "whitted", "effects", "--json",
-                             str(SCENES / "stages" / "10_transparent.xml")], capture_output=True, text=True)
+    result = whitted_cli("effects", "--json", SCENES / "stages" / "10_transparent.xml")
     assert result.returncode == 0, result.stderr
     record = json.loads(result.stdout)
     assert record["delta_lights"] == 1 and record["sampled_lights"] == 0 and record["phong"] is True
+    shadows = json.loads(whitted_cli("effects", "--json", SCENES / "stages" / "04_shadows.xml").stdout)
+    assert shadows["shadows"] is True and shadows["reflection"] is False and shadows["lights"] == 1
     assert record["branches"] == 2 and record["passthrough"] is True

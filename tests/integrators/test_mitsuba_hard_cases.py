@@ -35,7 +35,7 @@ import pytest
 from whitted.errors import WhittedError
 from whitted.render import render_file
 
-ROOT = Path(__file__).resolve().parent.parent
+from conftest import ROOT  # noqa: E402  (the repository root)
 HARD = ROOT / "scenes" / "mitsuba" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
 DETERMINISTIC = ("lamp_through_glass_and_mirror", "light_inside_mask", "two_hundred_lights")
