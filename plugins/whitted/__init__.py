@@ -22,6 +22,10 @@ layer shares.
 
 __version__ = "0.1.0"
 
+from . import libllvm  # noqa: E402  (first: points Dr.Jit at whitted's libLLVM before drjit is imported)
+
+libllvm.point_drjit_at_it()
+
 from .errors import WhittedError  # noqa: E402  (no Mitsuba: the one exception type of the package)
 
 

@@ -1,7 +1,7 @@
 """Choosing a Mitsuba variant safely.
 
-Mitsuba's ``llvm_ad_rgb`` variant JIT-compiles kernels with the system's libLLVM. With LLVM 16 or
-older the process *aborts* at the first kernel ("LLVM ERROR: Cannot select ... fminimum"), which no
+Mitsuba's ``llvm_ad_rgb`` variant JIT-compiles kernels with a libLLVM (the one installed with
+whitted, `whitted.libllvm`, or the system's). With LLVM 16 or older the process *aborts* at the first kernel ("LLVM ERROR: Cannot select ... fminimum"), which no
 ``try`` can catch. So the LLVM version is checked before any kernel runs:
 
 - a variant asked for by name that cannot run raises `WhittedError` with the fix;
@@ -16,6 +16,12 @@ A message's way out is written for whoever asked (`speaking_to`): ``--variant X`
 ``--integrator X`` when the ``whitted`` command runs, ``whitted.register('X')`` and
 ``mi.render(scene, integrator=mi.load_dict({'type': 'X'}))`` for a Python caller.
 
+Which libLLVM Dr.Jit loads is chosen before drjit is first imported (`whitted.libllvm`: the one
+installed with whitted, unless the user set DRJIT_LIBLLVM_PATH or imported drjit first); the
+messages here say what went wrong in those terms: a DRJIT_LIBLLVM_PATH naming a missing file,
+mitsuba imported before whitted, or no wheel for this platform and no system LLVM (Dr.Jit's own
+line about it, at its import, is kept back: these say it, once, to whoever needs the llvm variants).
+
 The environment variable WHITTED_FAKE_LLVM_VERSION (e.g. "15.0.6") pretends that LLVM version is
 loaded: it exists so that the guard itself can be tested on a machine with a good LLVM.
 """
@@ -24,6 +30,7 @@ from __future__ import annotations
 
 import os
 
+from .. import libllvm
 from ..errors import WhittedError
 
 MIN_LLVM_MAJOR = 17
@@ -65,8 +72,33 @@ def use_integrator(name: str) -> str:
 
 
 def llvm_fix() -> str:
-    return ("install a newer LLVM (on Debian/Ubuntu: apt-get install -y libllvm19; Dr.Jit finds it "
-            f"by itself, or set DRJIT_LIBLLVM_PATH), or use {use_variant('scalar_rgb')} (slow)")
+    """The ways out when the llvm variants cannot run, for this machine and this process
+    (`whitted.libllvm.how`)."""
+    path = libllvm.packaged()
+    scalar = f"or use {use_variant('scalar_rgb')} (slow)"
+    system = "install libLLVM 17-19 (Debian/Ubuntu: apt-get install libllvm19) and set DRJIT_LIBLLVM_PATH to it"
+    if path is not None and libllvm.how == "too late":
+        return (f"mitsuba (or drjit) was imported before whitted, too late for whitted to point Dr.Jit at "
+                f"the libLLVM 19 installed with it: import whitted first, or set DRJIT_LIBLLVM_PATH={path} "
+                f"before Python starts; {scalar}")
+    if path is not None and libllvm.how == "user":
+        return (f"unset DRJIT_LIBLLVM_PATH (whitted then uses the libLLVM 19 installed with it, {path}) "
+                f"or set it to a libLLVM 17-19; {scalar}")
+    if path is not None:  # the packaged one, and it did not serve
+        return (f"the libLLVM installed with whitted ({path}) did not serve: reinstall it (pip install "
+                f"--force-reinstall {libllvm.WHEEL}==19.1.7), or {system}; {scalar}")
+    return (f"on x86-64 Linux, pip install {libllvm.WHEEL}==19.1.7 (libLLVM 19, no root needed; "
+            f"scripts/install.sh does); elsewhere {system} where Dr.Jit does not find it; {scalar}")
+
+
+def not_loaded() -> str:
+    """Why no libLLVM could be loaded, as far as this process can tell."""
+    value = os.environ.get(libllvm.VARIABLE)
+    if value and libllvm.how == "user":
+        if not os.path.exists(value):
+            return f"DRJIT_LIBLLVM_PATH names {value}, which does not exist"
+        return f"Dr.Jit could not load DRJIT_LIBLLVM_PATH's {value}"
+    return "no libLLVM could be loaded"
 
 
 def unpolarised(variant: str) -> str:
@@ -89,7 +121,7 @@ def llvm_problem() -> str | None:
     """Why the llvm variants cannot run here, or None when they can."""
     version = llvm_version()
     if version[0] < 0:
-        return f"no libLLVM could be loaded; {llvm_fix()}"
+        return f"{not_loaded()}; {llvm_fix()}"
     if version[0] < MIN_LLVM_MAJOR:
         found = ".".join(str(v) for v in version)
         return (f"LLVM {found} is too old for Mitsuba's llvm variants (they need LLVM {MIN_LLVM_MAJOR} "
