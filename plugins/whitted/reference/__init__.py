@@ -23,6 +23,8 @@ Textures (bitmap, planar, checker3d, spheremap) are looked up as Mitsuba's bitma
 
 Imports only numpy, the standard library and the Mitsuba-free `whitted.errors`,
 `whitted.raykinds`, `whitted.images` and `whitted.scene`.
+
+Read `whitted.reference.readable` first: this model as the brief's recursive trace(ray, depth).
 """
 
 from __future__ import annotations
