@@ -58,6 +58,14 @@ Whitted-style ray tracer (:monosp:`whitted`)
    - A branch whose weight is at most this in every channel is not traced (0: every non-zero
      branch is).
    - 0
+ * - layers
+   - boolean
+   - Also return the image split by effect, as AOVs (`aov_names`): one RGB layer per effect the
+     scene has -- ``emitted`` (emitters and background seen by camera rays), ``ambient`` and
+     ``direct`` (the first hit's local term), ``reflection``, ``refraction``, ``passthrough``
+     (what reached the pixel through a path whose first branch is of that kind). They sum to
+     the image. Only the layers the scene calls for are kept, and with false nothing is.
+   - false
  * - specialize
    - boolean
    - Compile only the kernel sections the scene calls for (its `Effects`). false compiles every
@@ -125,6 +133,10 @@ RGB; ``ambient`` and ``background`` are light, upsampled as Mitsuba's ``d65`` do
 samplers give every pixel the same wavelengths: below 64 spp the colours shift, and `prepare`
 warns once.)
 Rays are counted by kind (camera, shadow, reflected, refracted, passthrough): `ray_counts`.
+In a scalar variant the walk can be written down: give the integrator a recorder
+(``integrator.recorder = whitted.integrators.recording.RayTree()``) and each camera ray's tree
+-- every ray, what it hit, the terms it added and their contributions -- is recorded as it is
+traced (``whitted explain``).
 Secondary rays start off the surface by 8.9e-5 * (max|p| + 1e-3 * the scene's extent) along the
 normal: in proportion to the scene, so that its size does not change the image.
 
@@ -168,6 +180,7 @@ from ..plugin import footprint, params
 from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, dispatch_to_bsdf, local_eval_of, response_of,
                               shadow_filter_of)
 from .effects import DELTA_LIGHT, effects_of, everything
+from .recording import floats
 from ..raykinds import RAY_KINDS, RayKind
 
 MAX_DEPTH = 32  # surface interactions along a branch
@@ -178,6 +191,12 @@ SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction sho
 OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
 VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
 FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
+
+# The layers of the image split by effect (parameter ``layers``), in their order in the AOVs
+LAYERS = ("emitted", "ambient", "direct", "reflection", "refraction", "passthrough")
+EMITTED, AMBIENT, DIRECT, REFLECTION, REFRACTION, PASSTHROUGH_LAYER = range(len(LAYERS))
+LAYER_OF_BRANCH = {RayKind.REFLECTED: REFLECTION, RayKind.REFRACTED: REFRACTION,
+                   RayKind.PASSTHROUGH: PASSTHROUGH_LAYER}
 
 
 # ---- Masks and counters that read the same in the scalar and the JIT variants -------------------
@@ -248,6 +267,8 @@ class Branch:
     throughput: mi.Spectrum  # beta: the product of the branch weights from the camera
     depth: mi.UInt32         # depth of the hit it will find
     cone: footprint.Cone | None = None  # its footprint (only when footprints are measured)
+    layer: mi.UInt32 | None = None      # the kind of its path's first branch (with ``layers``)
+    node: object = None                 # its node of the ray tree (a recorder, scalar variants)
 
 
 @dataclass
@@ -263,6 +284,9 @@ class TreeWalk:
     rays: list               # mi.UInt32 per RayKind: rays cast so far
     cone: footprint.Cone | None = None  # the followed ray's footprint (when measured)
     rate: mi.Float | None = None        # the largest texture rate its visible hits had
+    layer: mi.UInt32 | None = None      # the followed ray's path's first branch (with ``layers``)
+    layers: list | None = None          # mi.Spectrum per layer the scene has: L split by effect
+    node: object = None                 # the followed ray's node of the ray tree (when recorded)
 
 
 @dataclass
@@ -293,6 +317,10 @@ def keep(walk: TreeWalk, branch: Branch, where) -> None:
         slot.depth = dr.select(here, branch.depth, slot.depth)
         if slot.cone is not None:
             slot.cone = dr.select(here, branch.cone, slot.cone)
+        if slot.layer is not None:
+            slot.layer = dr.select(here, branch.layer, slot.layer)
+        if branch.node is not None and here:  # a recorded walk: scalar, `here` a bool
+            slot.node = branch.node
     walk.kept += one_if(where)
 
 
@@ -305,6 +333,10 @@ def resume(walk: TreeWalk, where) -> None:
         walk.depth = dr.select(take, slot.depth, walk.depth)
         if slot.cone is not None:
             walk.cone = dr.select(take, slot.cone, walk.cone)
+        if slot.layer is not None:
+            walk.layer = dr.select(take, slot.layer, walk.layer)
+        if slot.node is not None and take:
+            walk.node = slot.node
     walk.kept -= one_if(where)
 
 
@@ -359,6 +391,7 @@ def define():
             self.background = params.colour(props, "whitted", "background", 0.0)
             self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
             self.specialize = params.boolean(props, "whitted", "specialize", True)
+            self.layers = params.boolean(props, "whitted", "layers", False)
             params.reject_unknown(props, "whitted")
             # the ambient and background light as the variant's spectra (rgb: the colours)
             self._ambient = params.Upsampled(self.ambient, illuminant=True)
@@ -367,6 +400,7 @@ def define():
             self._inspected = None  # what the last inspection was of (see `inspect`)
             self._counts = None
             self.offset_floor = 0.0
+            self.recorder = None  # a RayTree (`whitted.integrators.recording`), scalar variants only
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def inspect(self, scene):
@@ -450,7 +484,8 @@ def define():
                         "emitter_samples": self.emitter_samples, "ambient": mi.ScalarColor3f(self.ambient),
                         "falloff": self.falloff, "shadows": self.shadows, "shadow_mode": self.shadow_mode,
                         "hide_emitters": self.hide_emitters, "background": mi.ScalarColor3f(self.background),
-                        "min_weight": float(self.min_weight), "specialize": self.specialize}
+                        "min_weight": float(self.min_weight), "specialize": self.specialize,
+                        "layers": self.layers}
             settings.update(changes)
             for colour in ("ambient", "background"):
                 settings[colour] = mi.ScalarColor3f(settings[colour])
@@ -506,7 +541,7 @@ def define():
             return walk.transmittance, walk.cast + one_if(active & negate(blocked))
 
         # ---- One light's share of the local term ----
-        def toward_light(self, scene, si, ray, response, ds, emitted, sampled, active):
+        def toward_light(self, scene, si, ray, response, ds, emitted, sampled, active, emitter=None):
             """(radiance E S f(l) from the emitter sample ``ds`` / ``emitted``, shadow rays cast).
 
             f is the material's local response (the brief's Phong formula, or its BSDF's eval();
@@ -514,16 +549,22 @@ def define():
             intensity), S the shadow transmittance toward ds.p."""
             effects, brief = self.effects, self.units == BRIEF
             response_value, lit = mi.Spectrum(0.0), dr.zeros(mi.Bool, dr.width(active)) if is_jit() else False
+            record = {} if self.recorder is not None else None  # what explain shows of this light
             if effects.phong:
                 # The brief's Phong formula: kd max(0, n.l) + ks max(0, r.v)^e
                 to_viewer = si.to_world(si.wi)
                 normal = si.sh_frame.n * dr.select(mi.Frame3f.cos_theta(si.wi) < 0, -1.0, 1.0)
                 n_dot_l = dr.dot(normal, ds.d)
                 term = response.albedo * n_dot_l
+                if record is not None and response.phong:
+                    record.update(n_dot_l=float(n_dot_l), diffuse=floats(term))
                 if effects.specular:
                     mirror_l = 2.0 * n_dot_l * normal - ds.d
                     r_dot_v = dr.maximum(dr.dot(mirror_l, to_viewer), 0.0)
-                    term += response.ks * dr.power(r_dot_v, response.exponent)
+                    specular = response.ks * dr.power(r_dot_v, response.exponent)
+                    term += specular
+                    if record is not None and response.phong:
+                        record.update(r_dot_v=float(r_dot_v), specular=floats(specular))
                 if sampled:  # E = radiance / (pi pdf): the Lambert term kd/pi, as Mitsuba's
                     term *= dr.inv_pi
                 response_value, lit = term, response.phong & (n_dot_l > 0)
@@ -535,12 +576,21 @@ def define():
                         value = value * dr.pi
                     response_value = dr.select(evaluates, value, response_value)
                     lit = dr.select(evaluates, dr.any(value > 0), lit)
+                    if record is not None and evaluates:
+                        record.update(n_dot_l=float(dr.dot(si.sh_frame.n, ds.d)), f=floats(value))
             lit = active & lit
             cast = mi.UInt32(0)
             if effects.shadows:
                 visible, cast = self.shadow_transmittance(scene, si, ds.p, lit)
                 response_value = response_value * visible
-            return dr.select(lit, emitted * response_value, 0.0), cast
+                if record is not None and lit:
+                    record["shadow"] = floats(visible)
+            radiance = dr.select(lit, emitted * response_value, 0.0)
+            if record is not None and (active or lit):
+                record.update(sampled=bool(sampled), E=floats(emitted), lit=bool(lit))
+                shadow_ray = spawn_to(si, ds.p, self.offset_floor) if (effects.shadows and lit) else None
+                self.recorder.light(self._node, emitter, record, radiance, shadow_ray)
+            return radiance, cast
 
         # ---- Delta lights: each one, one shadow ray ----
         def from_delta_lights(self, scene, si, ray, response, active, total: LightSum):
@@ -553,7 +603,7 @@ def define():
                     positional = mi.has_flag(emitter.flags(), mi.EmitterFlags.DeltaPosition)
                     emitted = dr.select(positional, emitted * dr.square(ds.dist), emitted)
                 radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted, False,
-                                                   active & (ds.pdf > 0))
+                                                   active & (ds.pdf > 0), emitter)
                 state.radiance += radiance
                 state.cast += cast
                 state.index += 1
@@ -577,7 +627,7 @@ def define():
                 emitter = self.light_at(scene, self.sampled_lights, self.sampled_indices, index)
                 ds, emitted = emitter.sample_direction(si, sample, active)
                 radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted * weight,
-                                                   True, active & (ds.pdf > 0))
+                                                   True, active & (ds.pdf > 0), emitter)
                 state.radiance += radiance
                 state.cast += cast
                 state.index += 1
@@ -610,34 +660,54 @@ def define():
 
         # ---- The local term: ambient + light from every emitter ----
         def local_term(self, scene, sampler, si, ray, response, active):
-            """(radiance of the local term at si, shadow rays cast)."""
+            """(ambient term, the local term: ambient + every light's, shadow rays cast) at si."""
             effects = self.effects
             width = dr.width(active) if is_jit() else 1
             ambient = self._ambient.of(self.ambient, si) * response.albedo if any(self.ambient) else \
                 full_width(mi.Spectrum(0.0), width)  # no ambient (Mitsuba's units): no albedo asked
-            total = LightSum(index=full_width(mi.UInt32(0), width), radiance=ambient,
-                             cast=full_width(mi.UInt32(0), width))
+            total = LightSum(index=full_width(mi.UInt32(0), width), radiance=mi.Spectrum(ambient),
+                             cast=full_width(mi.UInt32(0), width))  # (a copy: the sum is added to in place)
             if effects.delta_lights:
                 total = self.from_delta_lights(scene, si, ray, response, active, total)
             if effects.sampled_lights:
                 total = self.from_sampled_lights(scene, sampler, si, ray, response, active, total)
-            return total.radiance, total.cast
+            return ambient, total.radiance, total.cast
 
         # ---- The Whitted tree, depth first in one loop ----
         def sample(self, scene, sampler, ray, medium=None, active=True):
-            radiance, _ = self.walk(scene, sampler, ray, active, with_rate=False)
-            return radiance, mi.Bool(True), []
+            radiance, _, layers = self.walk(scene, sampler, ray, active, with_rate=False)
+            if layers is None:
+                return radiance, mi.Bool(True), []
+            aovs = []
+            if mi.is_spectral:  # the film weighs a camera ray by its wavelengths' 1 / pdf (the sensor's)
+                pdf = mi.pdf_rgb_spectrum(ray.wavelengths)
+                inverse_pdf = dr.select(pdf > 0, dr.rcp(pdf), 0.0)
+            for value in layers:  # each layer as the film's colour: RGB (luminance in mono)
+                if mi.is_spectral:
+                    value = mi.spectrum_to_srgb(value * inverse_pdf, ray.wavelengths, active)
+                aovs += [value[c] for c in range(1 if mi.is_monochromatic else 3)]
+            return radiance, mi.Bool(True), aovs
 
         def sample_with_footprint(self, scene, sampler, ray, active=True):
             """(radiance, texture rate) of camera rays with differentials: the rate is the most
             texture cells or texels a pixel's footprint covers at a visible hit, its cone carried
             through mirrors and glass (`whitted.plugin.footprint`; the footprint rule of
             adaptive supersampling and Whitted's corners asks for it)."""
-            return self.walk(scene, sampler, ray, active, with_rate=True)
+            return self.walk(scene, sampler, ray, active, with_rate=True)[:2]
+
+        def present_layers(self, effects) -> list[int]:
+            """The layers (indices into LAYERS) the scene's effects can fill."""
+            lights = effects.local and (effects.delta_lights or effects.sampled_lights)
+            present = {EMITTED: effects.emitters_hit or effects.environment or any(self.background),
+                       AMBIENT: effects.local and any(self.ambient), DIRECT: lights,
+                       REFLECTION: effects.reflection, REFRACTION: effects.refraction,
+                       PASSTHROUGH_LAYER: effects.passthrough}
+            return [code for code in range(len(LAYERS)) if present[code]]
 
         def walk(self, scene, sampler, ray, active, with_rate: bool):
-            """(radiance, texture rate or None) of the camera rays ``ray``: the tree of their
-            branches walked depth first (see the class's manual)."""
+            """(radiance, texture rate or None, layers or None) of the camera rays ``ray``: the
+            tree of their branches walked depth first (see the class's manual); the layers
+            (with ``layers``) one Spectrum per `present_layers`."""
             effects = self.effects if self.effects is not None else self.prepare(scene)  # (a direct call)
             kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, effects.passthrough),
                                                 (RayKind.REFRACTED, effects.refraction),
@@ -647,6 +717,12 @@ def define():
             measuring = with_rate and effects.textures
             sees_emitters = effects.emitters_hit or effects.environment
             uses_sampler = effects.local and effects.sampled_lights > 0
+            present = self.present_layers(effects) if self.layers else []
+            recorder = self.recorder
+            if recorder is not None and is_jit():
+                raise RuntimeError("a ray tree is recorded in a scalar variant only (scalar_rgb)")
+            if recorder is not None:
+                recorder.max_depth = self.max_depth
 
             def one_hit(walk: TreeWalk, sampler=None):
                 if measuring:  # the shading normal's derivatives give the surface's curvature
@@ -655,10 +731,16 @@ def define():
                 else:
                     si = scene.ray_intersect(walk.ray, walk.active)
                 hit = walk.active & si.is_valid()
+                if recorder is not None and hit:
+                    recorder.hit(walk.node, scene, si)
 
                 # ---- Rays that leave the scene ----
-                walk.radiance += dr.select(walk.active & negate(hit),
-                                           walk.throughput * self._background.of(self.background, si), 0.0)
+                background = self._background.of(self.background, si)
+                leaves = walk.active & negate(hit)
+                gathered(walk, present, dr.select(leaves, walk.throughput * background, 0.0),
+                         {EMITTED: dr.select(leaves, walk.throughput * background, 0.0)})
+                if recorder is not None and leaves and any(self.background):
+                    recorder.term(walk.node, "background", background)
 
                 # ---- Emitters seen: an emitting shape hit, or the environment where it left ----
                 if sees_emitters:
@@ -666,7 +748,10 @@ def define():
                     emitter = si.emitter(scene, seen)
                     if is_jit() or emitter is not None:
                         emitted = emitter.eval(si, seen)
-                        walk.radiance += dr.select(seen, walk.throughput * emitted, 0.0)
+                        seen_radiance = dr.select(seen, walk.throughput * emitted, 0.0)
+                        gathered(walk, present, seen_radiance, {EMITTED: seen_radiance})
+                        if recorder is not None and seen:
+                            recorder.term(walk.node, "emitted", emitted)
 
                 # ---- Ask the material (one virtual call) ----
                 response = dispatch_to_bsdf(response_of, si, walk.ray, hit, self.units)
@@ -676,8 +761,15 @@ def define():
                 # ---- The local term ----
                 if effects.local:
                     shaded = hit & response.shaded
-                    local, shadow_rays = self.local_term(scene, sampler, si, walk.ray, response, shaded)
-                    walk.radiance += dr.select(shaded, walk.throughput * local, 0.0)
+                    self._node = walk.node  # where a recorder writes the lights' shares
+                    ambient, local, shadow_rays = self.local_term(scene, sampler, si, walk.ray, response, shaded)
+                    if recorder is not None and shaded and any(self.ambient):
+                        recorder.term(walk.node, "ambient", ambient)
+                    at_first_hit = {}
+                    if walk.layers is not None:
+                        at_first_hit = {AMBIENT: dr.select(shaded, walk.throughput * ambient, 0.0),
+                                        DIRECT: dr.select(shaded, walk.throughput * (local - ambient), 0.0)}
+                    gathered(walk, present, dr.select(shaded, walk.throughput * local, 0.0), at_first_hit)
                     walk.rays[RayKind.SHADOW] += shadow_rays
 
                 # ---- The footprint rule: how many texture cells this pixel covers here ----
@@ -699,8 +791,13 @@ def define():
                         RayKind.REFLECTED: (response.reflect_weight, response.reflect_dir)}[kind]
                     child = Branch(spawn(si, direction, floor), walk.throughput * weight,
                                    walk.depth + 1, cones.get(kind))
+                    if walk.layer is not None:  # the path's first branch: this one at depth 1
+                        child.layer = dr.select(walk.depth == 1, LAYER_OF_BRANCH[kind], walk.layer)
                     going = deeper & dr.any(child.throughput > self.min_weight)
                     walk.rays[kind] += one_if(going)
+                    if recorder is not None and going:
+                        child.node = recorder.child(walk.node, kind.key, child.ray, weight,
+                                                    child.throughput, child.depth)
                     children.append((child, going))
 
                 # ---- Follow the first child that goes on; keep the others pending ----
@@ -714,6 +811,10 @@ def define():
                     walk.depth = dr.select(follows, first.depth, walk.depth)
                     if measuring:
                         walk.cone = dr.select(follows, first.cone, walk.cone)
+                    if walk.layer is not None:
+                        walk.layer = dr.select(follows, first.layer, walk.layer)
+                    if recorder is not None and follows:
+                        walk.node = first.node
                     going_on = follows
                 else:
                     going_on = dr.zeros(mi.Bool, dr.width(hit)) if is_jit() else False
@@ -734,9 +835,10 @@ def define():
             if measuring:  # a pinhole's cone: width 0, the angle to the next pixel's ray
                 spread = dr.maximum(dr.norm(ray.d_x - ray.d), dr.norm(ray.d_y - ray.d))
                 cone = footprint.Cone(full_width(mi.Float(0.0), width), full_width(spread, width))
+            layer = full_width(mi.UInt32(EMITTED), width) if self.layers else None
             empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Spectrum(0.0), width),
                            full_width(mi.UInt32(0), width),
-                           footprint.Cone(cone.width, cone.spread) if measuring else None)
+                           footprint.Cone(cone.width, cone.spread) if measuring else None, layer)
             rays = [full_width(mi.UInt32(0), width) for _ in RayKind]
             rays[RayKind.CAMERA] = full_width(one_if(mi.Bool(active)), width)
             start = TreeWalk(ray=full_width(mi.Ray3f(ray), width),
@@ -744,11 +846,14 @@ def define():
                              depth=full_width(mi.UInt32(1), width),
                              radiance=full_width(mi.Spectrum(0.0), width),
                              active=full_width(mi.Bool(active), width),
-                             pending=[Branch(empty.ray, empty.throughput, empty.depth, empty.cone)
+                             pending=[Branch(empty.ray, empty.throughput, empty.depth, empty.cone, empty.layer)
                                       for _ in range(slots)],
                              kept=full_width(mi.UInt32(0), width),
                              rays=rays, cone=cone,
-                             rate=full_width(mi.Float(0.0), width) if measuring else None)
+                             rate=full_width(mi.Float(0.0), width) if measuring else None,
+                             layer=layer, node=None if recorder is None else recorder.camera(
+                                 ray, 1 if mi.is_monochromatic else 3),
+                             layers=[full_width(mi.Spectrum(0.0), width) for _ in present] if self.layers else None)
             state = (start, sampler) if uses_sampler else (start,)
             if self.max_depth == 1 or not kinds:  # no branch is ever followed: one hit, no loop
                 walk = one_hit(*state)[0]
@@ -764,11 +869,17 @@ def define():
                 else:
                     self._counts[kind] += int(walk.rays[kind])
             if with_rate and not measuring:  # no texture: nothing to alias
-                return walk.radiance, dr.zeros(mi.Float, width) if is_jit() else 0.0
-            return walk.radiance, walk.rate if measuring else None
+                return walk.radiance, dr.zeros(mi.Float, width) if is_jit() else 0.0, walk.layers
+            return walk.radiance, walk.rate if measuring else None, walk.layers
 
         def aov_names(self):
-            return []
+            """With ``layers``: name.R, name.G, name.B (name.Y in mono) of each layer the scene
+            has (all six before the integrator has seen a scene)."""
+            if not self.layers:
+                return []
+            present = self.present_layers(self.effects) if self.effects is not None else range(len(LAYERS))
+            channels = ("Y",) if mi.is_monochromatic else ("R", "G", "B")
+            return [f"{LAYERS[code]}.{channel}" for code in present for channel in channels]
 
         def traverse(self, callback):
             """Nothing to expose: the Whitted parameters are not differentiable scene data."""
@@ -778,7 +889,7 @@ def define():
                     f"emitter_samples={self.emitter_samples}, ambient={list(self.ambient)}, "
                     f"falloff={self.falloff}, shadows={self.shadows}, shadow_mode={self.shadow_mode}, "
                     f"hide_emitters={self.hide_emitters}, background={list(self.background)}, "
-                    f"min_weight={self.min_weight}]")
+                    f"min_weight={self.min_weight}, layers={self.layers}]")
 
     return Whitted
 
@@ -786,8 +897,24 @@ def define():
 def chosen(mask, branch: Branch, other: Branch) -> Branch:
     """``branch`` in lanes ``mask``, ``other`` elsewhere."""
     cone = None if branch.cone is None else dr.select(mask, branch.cone, other.cone)
+    layer = None if branch.layer is None else dr.select(mask, branch.layer, other.layer)
+    node = branch.node if (branch.node is not None and mask is True) else other.node
     return Branch(dr.select(mask, branch.ray, other.ray), dr.select(mask, branch.throughput, other.throughput),
-                  dr.select(mask, branch.depth, other.depth), cone)
+                  dr.select(mask, branch.depth, other.depth), cone, layer, node)
+
+
+def gathered(walk: TreeWalk, present: list, amount, at_first_hit: dict) -> None:
+    """Add ``amount`` to the walk's radiance and, with layers, to a layer: deeper than the camera
+    ray's own hit to the layer of the path's first branch; at that hit (depth 1) its parts
+    ``at_first_hit`` {layer: part of amount} to theirs."""
+    walk.radiance += amount
+    if walk.layers is None:
+        return
+    first = walk.depth == 1
+    for slot, code in enumerate(present):
+        walk.layers[slot] += dr.select(negate(first) & (walk.layer == code), amount, 0.0)
+        if code in at_first_hit:
+            walk.layers[slot] += dr.select(first, at_first_hit[code], 0.0)
 
 
 def rank(children: list, most: int) -> list:

@@ -33,3 +33,12 @@ def is_plugin(obj, *names: str) -> bool:
     classes = _classes.get(mi.variant(), {})
     wanted = tuple(cls for name, cls in classes.items() if not names or name in names)
     return bool(wanted) and isinstance(obj, wanted)
+
+
+def type_name(obj) -> str:
+    """The type of a plugin object as a reader knows it: our XML name ('phong', 'passthrough',
+    ...) for ours, Mitsuba's class name ('SmoothDielectric', 'Sphere', 'PointLight') for its own."""
+    for name, cls in _classes.get(mi.variant(), {}).items():
+        if isinstance(obj, cls):
+            return name
+    return obj.class_name()

@@ -73,7 +73,7 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
                 engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
                 recurse: float | None = None, integrator: str | None = None, progress=None,
                 corners: int | None = None, footprints: bool = False,
-                physical_light: bool = False):
+                physical_light: bool = False, layers: bool = False):
     """Render ``scene_path`` (a scene file, or the name of a shipped scene: 'brief',
     'stages/04_shadows') with the given options; returns (image (H, W, C), RenderStats).
 
@@ -81,12 +81,13 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
     ``extra`` (-D: <default> name -> value) set the scene's <default>s; ``adaptive``,
     ``recurse``, ``corners`` and ``footprints`` choose adaptive supersampling; ``integrator`` a
     --integrator spec ("path:max_depth=8") and ``physical_light`` its light; ``engine``
-    "reference" the numpy tracer. ``progress``: called with a line after loading, after each
+    "reference" the numpy tracer; ``layers`` the image split by effect too (its channels
+    ``stats.channels``: R, G, B, then emitted.R, ...). ``progress``: called with a line after loading, after each
     strip of a large film and after rendering (or None)."""
     options = read_options(scene_path, size=size, spp=spp, aa=aa, max_depth=max_depth, extra=extra,
                            adaptive=adaptive, recurse=recurse, corners=corners, footprints=footprints,
                            engine=engine, variant=variant, integrator=integrator,
-                           physical_light=physical_light)
+                           physical_light=physical_light, layers=layers)
     if engine == "mitsuba":
         start(variant)
     return render(options, progress)

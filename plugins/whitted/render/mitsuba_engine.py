@@ -50,6 +50,12 @@ def render_mitsuba(options: RenderOptions, progress=None):
             integrator.inspect(scene)  # a whitted integrator from the command line reads the scene
         except WhittedError as exc:
             raise WhittedError(f"{path}: {exc}") from None
+    if options.layers:  # the same integrator, asked for its layers too
+        if not ours:
+            raise WhittedError(f"{path}: --layers splits the whitted integrator's image, not "
+                               f"{integrator.class_name()}'s")
+        integrator = mi.load_dict(integrator.settings(layers=True))
+        integrator.inspect(scene)
     load_s = time.perf_counter() - start
     if options.adaptive is not None and not ours:
         raise WhittedError(f"{path}: --adaptive needs the whitted integrator, not "

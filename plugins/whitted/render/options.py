@@ -49,6 +49,7 @@ class RenderOptions:
     variant: str | None = None         # the Mitsuba variant asked for (None: chosen)
     integrator: str | None = None      # a --integrator spec replacing the scene's own
     physical_light: bool = False       # scale the brief's point lights for a stock integrator
+    layers: bool = False               # the image split by effect too (the whitted integrator's AOVs)
 
     @property
     def path(self) -> Path:
@@ -81,7 +82,7 @@ def size_overrides(size: str | None, names: tuple[str, str] = SIZE_NAMES[0]) -> 
 
 def read_options(scene_path, *, size=None, spp=None, aa=None, max_depth=None, extra=None,
                  adaptive=None, recurse=None, corners=None, footprints=False, engine="mitsuba",
-                 variant=None, integrator=None, physical_light=False) -> RenderOptions:
+                 variant=None, integrator=None, physical_light=False, layers=False) -> RenderOptions:
     """Read the scene file ``scene_path`` (or the shipped scene it names) once and check the
     options against each other, against its declared defaults and, with them, its values."""
     if engine not in ENGINES:
@@ -93,12 +94,16 @@ def read_options(scene_path, *, size=None, spp=None, aa=None, max_depth=None, ex
     if physical_light and integrator is None:
         raise WhittedError("--physical-light scales the light for another integrator: give "
                            "--integrator too (e.g. --integrator path --physical-light)")
+    if layers and engine != "mitsuba":
+        raise WhittedError("--layers is the whitted integrator's: the mitsuba engine only")
+    if layers and adaptive is not None:
+        raise WhittedError("--layers samples every pixel alike: not with --adaptive")
     scene = read(resolve(str(scene_path)))
     declared = scene.defaults
     extra = dict(extra or {})
     options = RenderOptions(scene, dict(extra), aa=aa, adaptive=adaptive, recurse=recurse,
                             corners=corners, footprints=footprints, engine=engine, variant=variant,
-                            integrator=integrator, physical_light=physical_light)
+                            integrator=integrator, physical_light=physical_light, layers=layers)
 
     def set_default(name, value, option):
         """An option's value for a <default>; -D may not give it another."""

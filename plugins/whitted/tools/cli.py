@@ -7,7 +7,8 @@
                          [--integrator NAME[:key=value,...]] [--physical-light]
     whitted stages [--scenes DIR] [--out DIR] [--size WxH] [--variant V]
     whitted effects SCENE [SCENE ...] [-D NAME=VALUE ...] [--json] [--variant V]
-    whitted compare A.exr B.exr [--json] [--map OUT.png] [--max-flip X] [--max-de X]
+    whitted compare A B [--json] [--map OUT.png] [--max-flip X] [--max-de X]
+    whitted check IMAGE (--stage N | --scene SCENE) [-D NAME=VALUE ...] [--map OUT.png] [--linear]
     whitted study SCENE [--size WxH] [--out DIR] [--repeat K] [--variant V] [--physical-spp N]
     whitted --version
 
@@ -17,7 +18,8 @@ out/<scene name>.exr) and prints one statistics line per scene. As with Mitsuba'
 ``mitsuba`` command, ``-D name=value`` sets any ``<default>`` of the scene and ``-t`` the number
 of threads. ``stages`` renders every feature stage and writes a titled contact sheet,
 out/stages.png. ``effects`` prints what the whitted integrator will simulate for each scene.
-``compare`` prints the error metrics between two renders (`whitted.tools.compare`). ``study``
+``compare`` prints the error metrics between two renders, EXR or PNG (`whitted.tools.compare`);
+``check`` says whether a student's own tracer's image of a stage passes (`whitted.tools.check`). ``study``
 sweeps the accuracy knobs and writes what each costs and buys (`whitted.tools.study`).
 
 A mistake in the input (file, element, parameter, option) is one line on stderr and exit status 2,
@@ -119,11 +121,41 @@ def parser():
                              "falloff) times pi d0^2 (d0: the median distance from the light to what "
                              "the camera sees), the light Mitsuba's units need for the same "
                              "brightness there (whitted.tools.physical)")
+    render.add_argument("--layers", action="store_true",
+                        help="also split the image by effect: the EXR gets one RGB layer per effect "
+                             "the scene has (emitted, ambient, direct, reflection, refraction, "
+                             "passthrough; they sum to the image) and OUT.layers.png shows them "
+                             "(the whitted integrator, uniform sampling)")
+
+    explain = commands.add_parser(
+        "explain", help="why a pixel is its colour: the ray tree of its camera rays",
+        description="Print the ray tree of one pixel's camera rays: every ray (camera, reflected, "
+                    "refracted, pass-through, shadow), what it hit, the terms it added (ambient, "
+                    "each light's n.l, shadow, diffuse and specular parts) and its contribution; "
+                    "the contributions sum to the pixel. Traced by the whitted integrator itself, "
+                    "in the scalar variant.")
+    explain.add_argument("scene", metavar="SCENE", help="a scene file, or a shipped scene by name")
+    explain.add_argument("--pixel", required=True, metavar="X,Y",
+                         help="the pixel, 0-based from the top left (as an image viewer counts)")
+    explain.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME=VALUE",
+                         help="set the scene's <default name=NAME>; repeatable")
+    explain.add_argument("--size", help="image size WIDTHxHEIGHT (the pixel is of this size)")
+    explain.add_argument("--spp", type=int, help="samples per pixel (n x n camera rays)")
+    explain.add_argument("--aa", type=int, help="n: n x n camera rays at the sub-cell centres")
+    explain.add_argument("--max-depth", type=int, help="surface interactions per branch")
+    explain.add_argument("--variant", help="the variant whose render is explained (mono: explained "
+                                           "in scalar_mono, any other in scalar_rgb)")
+    explain.add_argument("--json", action="store_true", help="print the trees as JSON")
+    explain.add_argument("--plot", metavar="OUT.png", help="draw one camera ray's tree to a PNG")
+    explain.add_argument("--ray", type=int, default=1, metavar="K",
+                         help="with --plot: which camera ray's tree (1 = the first, default)")
 
     stages = commands.add_parser("stages", help="render every feature stage and a contact sheet")
     stages.add_argument("--scenes", help="folder of NN_name.xml stage scenes (default: the shipped stages)")
     stages.add_argument("--out", default="out", help="output folder (default out/)")
     stages.add_argument("--size", help="WIDTHxHEIGHT for every stage (default: each scene's)")
+    stages.add_argument("--layers", action="store_true",
+                        help="each stage split by effect too: one row per stage in the sheet")
     stages.add_argument("--variant")
 
     effects = commands.add_parser(
@@ -138,16 +170,42 @@ def parser():
     effects.add_argument("--variant")
 
     compare = commands.add_parser(
-        "compare", help="compare two EXR renders (FLIP, CIEDE2000, RMSE, ...)",
-        description="Compare two linear EXR images of one size: A is the reference, B the test.")
-    compare.add_argument("a", metavar="A.exr", help="reference image")
-    compare.add_argument("b", metavar="B.exr", help="image to compare with it")
+        "compare", help="compare two renders, EXR or PNG (FLIP, CIEDE2000, RMSE, ...)",
+        description="Compare two images of one size, each a linear EXR or an 8-bit sRGB PNG (decoded "
+                    "to linear): A is the reference, B the test.")
+    compare.add_argument("a", metavar="A", help="reference image (.exr or .png)")
+    compare.add_argument("b", metavar="B", help="image to compare with it (.exr or .png)")
     compare.add_argument("--json", action="store_true", help="print the metrics as JSON")
     compare.add_argument("--map", metavar="OUT.png", help="write the per-pixel FLIP error as a heat-map PNG")
     compare.add_argument("--max-flip", type=float, metavar="X",
                          help="exit status 1 when the mean FLIP error exceeds X")
     compare.add_argument("--max-de", type=float, metavar="X",
                          help="exit status 1 when the mean CIEDE2000 difference exceeds X")
+
+    from .check import DE_LIMIT, MEAN_LIMIT, SHARE_LIMIT
+
+    check = commands.add_parser(
+        "check", help="check your own tracer's image of a stage: PASS or FAIL, and a heat map",
+        description=f"Render the stage (or scene) at the image's size with this project's engine and "
+                    f"say PASS or FAIL: PASS when at most {SHARE_LIMIT * 100:g} %% of the pixels "
+                    f"(at least 1 pixel) are off by more than CIEDE2000 {DE_LIMIT:g} from the colours "
+                    f"the scene shows within 2/3 of a pixel (supersampled stages: in the 3x3 pixels "
+                    f"around) and the mean difference is at most {MEAN_LIMIT:g}. Writes where they "
+                    f"differ as a heat map. Exit status 0 pass, 1 fail, 2 bad input. The tolerances "
+                    f"and what they were measured on: python -m pydoc whitted.tools.check.")
+    check.add_argument("image", metavar="IMAGE", help="your tracer's image: PNG (8-bit sRGB) or EXR")
+    check.add_argument("stage_name", nargs="?", metavar="STAGE", help="the stage, as --stage")
+    check.add_argument("--stage", help="the stage: 4, 04, 04_shadows or shadows")
+    check.add_argument("--scene", help="any scene file (or shipped scene, e.g. hard/tir_slab) instead of a stage")
+    check.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME=VALUE",
+                       help="set the scene's <default name=NAME> (e.g. -D exponent=10); repeatable")
+    check.add_argument("--map", metavar="OUT.png",
+                       help="the heat map (default: IMAGE's name with .check.png, beside it)")
+    check.add_argument("--linear", action="store_true",
+                       help="read the PNG's values as linear (a tracer that writes its colours "
+                            "without the sRGB curve)")
+    check.add_argument("--json", action="store_true", help="print the verdict and its numbers as JSON")
+    check.add_argument("--variant", help="Mitsuba variant of the stage's render")
 
     from .study import PHYSICAL_SPP
 
@@ -241,7 +299,7 @@ def command_render(args) -> int:
                             extra=extra, adaptive=args.adaptive, recurse=args.recurse,
                             corners=args.corners, footprints=args.footprints, engine=args.engine,
                             variant=args.variant, integrator=args.integrator,
-                            physical_light=args.physical_light) for scene in args.scenes]
+                            physical_light=args.physical_light, layers=args.layers) for scene in args.scenes]
     paths = outputs([str(options.path) for options in renders], args.output)
     encode = None  # the PNG's curve: colour-science's, or the device's where Mitsuba rendered
     if args.engine == "mitsuba":
@@ -266,6 +324,11 @@ def command_render(args) -> int:
                 bar.step(f"wrote {exr.name}")
                 results.append(f"wrote {exr} ({', '.join(stats.channels)}; no RGB channels, so no "
                                f"PNG) ({written:.2f} s)\n{stats.line()}")
+            if options.layers:
+                from ..images.layers import layer_tiles, sheet_path, write_sheet
+
+                sheet = write_sheet(sheet_path(exr), [layer_tiles(image, stats.channels, options.path.name)])
+                results.append(f"wrote {sheet} (the layers: {', '.join(layers_named(stats.channels))})")
     done()
     for text in results:
         print(text)
@@ -273,6 +336,12 @@ def command_render(args) -> int:
 
 
 # ---- stages, effects ---------------------------------------------------------------------------
+
+def layers_named(channels) -> list[str]:
+    from ..images.layers import EFFECTS
+
+    return [effect for effect in EFFECTS if f"{effect}.R" in channels or f"{effect}.Y" in channels]
+
 
 def command_stages(args) -> int:
     from pathlib import Path
@@ -290,9 +359,44 @@ def command_stages(args) -> int:
 
     out = make_folder(args.out)
     sheet = render_all(Path(args.scenes) if args.scenes else stages(), out, size=args.size,
-                       variant=args.variant)
+                       variant=args.variant, layers=args.layers)
     done()
     print(f"wrote {sheet}")
+    return 0
+
+
+def command_explain(args) -> int:
+    from pathlib import Path
+
+    from ..images.atomic import check_folder
+    from ..interrupts import held_interrupts
+    from ..render import start
+    from ..render.options import read_options
+
+    with held_interrupts():
+        from . import explain
+
+    plot = None
+    if args.plot is not None:
+        plot = Path(args.plot)
+        if plot.suffix.lower() != ".png":
+            raise WhittedError(f"--plot {plot}: the tree is drawn as PNG; name it *.png")
+        check_folder(plot, f"--plot {plot}")
+        require("matplotlib")
+    options = read_options(args.scene, size=args.size, spp=args.spp, aa=args.aa, max_depth=args.max_depth,
+                           extra=defines(args.defines))
+    start(explain.scalar_variant_for(args.variant))
+    explanation = explain.explain(options, args.pixel)
+    count = len(explanation.rays)
+    if not 1 <= args.ray <= count:
+        raise WhittedError(f"--ray {args.ray}: the pixel has {count} camera ray{'s' if count > 1 else ''} "
+                           f"(1 to {count})")
+    if plot is not None:
+        explain.plot(explanation, plot, args.ray - 1)
+    done()
+    print(explain.as_json(explanation) if args.json else explain.text(explanation))
+    if plot is not None and not args.json:
+        print(f"wrote {plot}")
     return 0
 
 
@@ -392,6 +496,39 @@ def command_compare(args) -> int:
     return 1 if exceeded else 0
 
 
+# ---- check -------------------------------------------------------------------------------------
+
+def command_check(args) -> int:
+    """PASS (0) or FAIL (1) of a student's image against a stage (`whitted.tools.check`)."""
+    import json
+
+    require("flip_evaluator", "colour", "matplotlib")
+    from .check import check_image, report_lines, stage_scene
+
+    given = [(option, value) for option, value in (("STAGE", args.stage_name), ("--stage", args.stage),
+                                                   ("--scene", args.scene)) if value is not None]
+    if len(given) != 1:
+        raise WhittedError("check: name the stage (--stage 04) or a scene (--scene FILE.xml)" if not given
+                           else f"check: {' and '.join(option for option, _ in given)}: give one of them")
+    option, value = given[0]
+    if option == "--scene":
+        from ..scene.shipped import resolve
+
+        scene, what = resolve(value), f"scene {value}"
+    else:
+        scene = stage_scene(value)
+        what = f"stage {scene.stem}"
+    verdict, _, map_path = check_image(args.image, scene, extra=defines(args.defines),
+                                       variant=args.variant, linear=args.linear, map_path=args.map)
+    done()
+    if args.json:
+        print(json.dumps({"image": str(args.image), "scene": str(scene), **verdict.as_dict(),
+                          "map": str(map_path)}, indent=2))
+    else:
+        print("\n".join(report_lines(verdict, args.image, what, map_path)))
+    return 0 if verdict.passed else 1
+
+
 # ---- study -------------------------------------------------------------------------------------
 
 def command_study(args) -> int:
@@ -457,8 +594,9 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"whitted: warning: {' '.join(str(message).split())}", file=sys.stderr)
 
 
-COMMANDS = {"render": command_render, "stages": command_stages, "effects": command_effects,
-            "compare": command_compare, "study": command_study}
+COMMANDS = {"render": command_render, "explain": command_explain, "stages": command_stages,
+            "effects": command_effects,
+            "compare": command_compare, "check": command_check, "study": command_study}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -9,12 +9,10 @@ comment). A stage script (scripts/stage_NN_name.py) renders its one stage throug
 from __future__ import annotations
 
 import re
-import textwrap
 from pathlib import Path
 
 from ..errors import WhittedError
-from ..images.atomic import write_whole
-from ..images.colour import linear_to_srgb
+from ..images.layers import colour_of, layer_tiles, write_sheet
 from ..images.save import save_render
 from ..render import render_file
 
@@ -33,46 +31,26 @@ def stage_scenes(folder: Path) -> list[Path]:
     return scenes
 
 
-def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: str | None = None):
-    """Render one stage scene to out/<name>.exr + .png; returns (image, stats)."""
-    image, stats = render_file(scene, size=size, variant=variant)
-    save_render(out / f"{scene.stem}.exr", image)
+def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: str | None = None,
+                 layers: bool = False):
+    """Render one stage scene to out/<name>.exr + .png (with ``layers``: the EXR holds the image
+    split by effect too); returns (image, stats)."""
+    image, stats = render_file(scene, size=size, variant=variant, layers=layers)
+    save_render(out / f"{scene.stem}.exr", image, channels=stats.channels)
     return image, stats
 
 
-def contact_sheet(images: list, titles: list[str], path: Path, columns: int = 4) -> None:
-    """Write one PNG: the images in a grid, in order, each titled (matplotlib)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-
-    rows = (len(images) + columns - 1) // columns
-    figure, axes = plt.subplots(rows, columns, figsize=(4 * columns, 4.8 * rows), squeeze=False)
-    for axis in axes.flat:
-        axis.axis("off")
-    for axis, image, title in zip(axes.flat, images, titles):
-        axis.imshow(linear_to_srgb(np.asarray(image)), interpolation="nearest")
-        axis.set_title(textwrap.fill(title, 46), fontsize=9)
-    figure.tight_layout()
-    try:
-        write_whole({path: lambda temp: figure.savefig(temp, dpi=80, format="png")})
-    finally:
-        plt.close(figure)
-
-
 def render_all(folder: Path, out: Path, *, size: str | None = None, variant: str | None = None,
-               echo=print) -> Path:
-    """Render every stage scene in ``folder`` into ``out`` and write out/stages.png."""
+               layers: bool = False, echo=print) -> Path:
+    """Render every stage scene in ``folder`` into ``out`` and write out/stages.png: a grid of
+    the stages, each titled, or with ``layers`` one row per stage, its image and its layers."""
     out.mkdir(parents=True, exist_ok=True)
-    images, titles = [], []
+    rows = []
     for scene in stage_scenes(folder):
-        image, stats = render_stage(scene, out, size=size, variant=variant)
+        image, stats = render_stage(scene, out, size=size, variant=variant, layers=layers)
         echo(f"{scene.stem}: {stats.line()}")
-        images.append(image)
-        titles.append(f"{scene.stem}: {stage_title(scene)}")
+        title = f"{scene.stem}: {stage_title(scene)}"
+        rows.append(layer_tiles(image, stats.channels, title) if layers else [(colour_of(image, stats.channels), title)])
     sheet = out / "stages.png"
-    contact_sheet(images, titles, sheet)
+    write_sheet(sheet, rows, columns=None if layers else 4)
     return sheet
