@@ -141,7 +141,7 @@ def numbers(values, digits: int = 4) -> str:
 def named(hit: dict, key: str) -> str:
     """'glass (dielectric)', or the type alone where the scene gave no id."""
     ident, kind = hit.get(key), hit.get(f"{key}_type")
-    return f"'{ident}' ({kind})" if ident else f"a {kind}"
+    return f"'{ident}' ({kind})" if ident else f"{'an' if kind[:1].lower() in 'aeiou' else 'a'} {kind}"
 
 
 def describe_hit(node) -> str:
@@ -251,7 +251,7 @@ def plot(explanation: Explanation, path, ray: int = 0):
         x, y = places[id(node)]
         hit = node.hit or {}
         if node.kind == "shadow":
-            label = f"light {hit.get('light') or hit.get('light_type')}"
+            label = str(hit.get('light') or hit.get('light_type'))
         elif node.hit is None:
             label = "miss"
         else:
