@@ -159,7 +159,7 @@ class Tracer:
     """Renders one scene; `rays` counts the rays of each kind it traces."""
 
     def __init__(self, scene: Scene):
-        self.scene, self.it = scene, scene.integrator
+        self.scene, self.integrator = scene, scene.integrator
         self.rays = dict.fromkeys(RAY_KINDS, 0)
         self.bsdfs = list({id(s.bsdf): s.bsdf for s in scene.shapes}.values())
         self.bsdf_of_shape = np.array([self.bsdfs.index(s.bsdf) for s in scene.shapes] + [-1])
@@ -179,7 +179,7 @@ class Tracer:
             t, which = intersect(self.scene, o, l[alive], remaining)
             blocked = which >= 0
             alive, o, t, which, remaining = (x[blocked] for x in (alive, o, t, which, remaining))
-            if self.it.shadow_mode == "opaque" or layer == MAX_SHADOW_LAYERS:
+            if self.integrator.shadow_mode == "opaque" or layer == MAX_SHADOW_LAYERS:
                 s[alive] = 0
                 break
             hit = hit_at(self.scene, o, l[alive], t, which)
@@ -195,7 +195,7 @@ class Tracer:
     def phong(self, bsdf: Phong, hit: Hit):
         """ambient kd + sum_j S_j E_j (kd max(0, n.l) + ks max(0, r.v)^exponent [n.l > 0])."""
         kd = bsdf.kd.eval(hit)
-        radiance = self.it.ambient * kd
+        radiance = self.integrator.ambient * kd
         # A one-sided surface (Mitsuba's diffuse) is lit only where the ray meets its front.
         front = dot(hit.ns, hit.d) < 0 if bsdf.one_sided else np.ones(len(hit.p), dtype=bool)
         for light in self.scene.lights:
@@ -207,10 +207,10 @@ class Tracer:
             lit = (cos > 0) & (dist > 0) & front
             if not lit.any():
                 continue
-            e = light.intensity / (dist[lit, None] ** 2 if self.it.falloff == "inverse_square" else 1.0)
+            e = light.intensity / (dist[lit, None] ** 2 if self.integrator.falloff == "inverse_square" else 1.0)
             r = 2 * cos[lit, None] * hit.n[lit] - l[lit]
             spec = np.maximum(0.0, dot(r, -hit.d[lit])) ** bsdf.exponent
-            s = self.transmittance(hit.p[lit], l[lit], dist[lit]) if self.it.shadows else 1.0
+            s = self.transmittance(hit.p[lit], l[lit], dist[lit]) if self.integrator.shadows else 1.0
             radiance[lit] += s * e * (kd[lit] * cos[lit, None] + bsdf.ks * spec[:, None])
         return radiance
 
@@ -263,7 +263,7 @@ class Tracer:
         """Trace one batch: add its radiance to `image`; return its children as one batch (or None)."""
         t, which = intersect(self.scene, o, d, t_max)
         miss = which < 0
-        np.add.at(image, pixel[miss], weight[miss] * self.it.background)
+        np.add.at(image, pixel[miss], weight[miss] * self.integrator.background)
         hit_rows = np.flatnonzero(~miss)
         hit = hit_at(self.scene, o[hit_rows], d[hit_rows], t[hit_rows], which[hit_rows])
         children = []
@@ -275,10 +275,10 @@ class Tracer:
             sub = hit.take(m)
             local, kids = self.shade(bsdf, sub)
             np.add.at(image, pixel[rows], weight[rows] * local)
-            if depth >= self.it.max_depth:
+            if depth >= self.integrator.max_depth:
                 continue
             for kind, dirs, w in kids:  # min_weight bounds the branch's whole weight (adc_bailout)
-                go = np.any(weight[rows] * w > self.it.min_weight, axis=1)
+                go = np.any(weight[rows] * w > self.integrator.min_weight, axis=1)
                 self.rays[kind] += int(go.sum())
                 p = sub.p[go]
                 children.append((p + offset(p)[:, None] * dirs[go], normalize(dirs[go]),
