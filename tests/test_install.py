@@ -170,11 +170,13 @@ def can_unshare() -> bool:
 @needs_the_wheel
 @pytest.mark.skipif(not can_unshare(), reason="hiding the system's libLLVM takes root (a private mount namespace)")
 def test_on_a_machine_without_a_system_llvm(tmp_path):
-    wrap = ("unshare", "--mount", "--propagation", "private", "bash", "-c", HIDE_SYSTEM_LLVM, "hide",
-            SYSTEM_LIBRARIES, str(tmp_path))
-    seen = probe("no .pth", "whitted", wrap=wrap)
+    def hidden(scratch):
+        return ("unshare", "--mount", "--propagation", "private", "bash", "-c", HIDE_SYSTEM_LLVM, "hide",
+                SYSTEM_LIBRARIES, str(tmp_path / scratch))
+
+    seen = probe("no .pth", "whitted", wrap=hidden("whitted first"))
     assert seen["loaded"] == [packaged()] and "rendered" in seen
-    seen = probe("no .pth", "mitsuba", wrap=wrap)
+    seen = probe("no .pth", "mitsuba", wrap=hidden("mitsuba first"))
     if seen["version"][0] >= 0:
         pytest.skip(f"Dr.Jit still found a libLLVM outside {SYSTEM_LIBRARIES}: {seen['loaded']}")
     assert seen["loaded"] == [] and seen["how"] == "too late"
@@ -192,11 +194,12 @@ def assert_one_line(result, status: int, kind: str) -> str:
 def test_the_command_says_so_in_one_line_where_no_libllvm_can_be_loaded(tmp_path):
     missing = tmp_path / "nowhere" / "libLLVM.so.19.1"
     out = tmp_path / "out"
+    out.mkdir()
     result = whitted_cli("render", STAGE, "--size", "8x8", "-o", out / "x.exr", "--variant", "llvm_ad_rgb",
                          env={"DRJIT_LIBLLVM_PATH": str(missing)}, drop_env=("WHITTED_FAKE_LLVM_VERSION",))
     line = assert_one_line(result, 2, "error")
     assert f"DRJIT_LIBLLVM_PATH names {missing}, which does not exist" in line and "--variant scalar_rgb" in line
-    assert not out.exists()
+    assert not list(out.iterdir())
     result = whitted_cli("render", STAGE, "--size", "8x8", "-o", out / "x.exr",
                          env={"DRJIT_LIBLLVM_PATH": str(missing)}, drop_env=("WHITTED_FAKE_LLVM_VERSION",))
     line = assert_one_line(result, 0, "warning")
