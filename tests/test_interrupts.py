@@ -133,7 +133,9 @@ def test_ctrl_c_at_any_moment_from_outside_never_crashes_and_is_all_or_nothing(t
     length = time.perf_counter() - started
     outcomes = []
     for k in range(16):
-        delay = 0.1 + (length + 0.1) * k / 15  # from 0.1 s: Python's own start-up is Python's
+        # from 0.25 s: Python's own start-up (site, .pth files, before whitted's first line) is
+        # Python's, and takes 0.04 s here, over 0.1 s on a loaded machine
+        delay = 0.25 + (length + 0.1) * k / 15
         out = tmp_path / f"run{k}"
         out.mkdir()
         process = subprocess.Popen([sys.executable, "-m", "whitted", "render", str(scene), "--size",

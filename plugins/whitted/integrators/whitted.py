@@ -401,6 +401,7 @@ def define():
             self._counts = None
             self.offset_floor = 0.0
             self.recorder = None  # a RayTree (`whitted.integrators.recording`), scalar variants only
+            self._rendering = 0  # render calls in progress (see `render`)
 
         # ---- Once per render: read the scene, reset the counters (idempotent) ----
         def inspect(self, scene):
@@ -461,9 +462,16 @@ def define():
                     RuntimeWarning, stacklevel=2)
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
-            self.prepare(scene)
+            # Mitsuba's binding of Integrator.render enters this method a second time, from
+            # inside super().render: the render is prepared once, in the outer call.
+            if not self._rendering:
+                self.prepare(scene)
             python_sigint_handler_back()
-            return super().render(scene, sensor, seed, spp, develop, evaluate)
+            self._rendering += 1
+            try:
+                return super().render(scene, sensor, seed, spp, develop, evaluate)
+            finally:
+                self._rendering -= 1
 
         def render_forward(self, scene, params, sensor=0, seed=0, spp=0):
             """The image's derivative along the gradients set on ``params`` (forward mode)."""
