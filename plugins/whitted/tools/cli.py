@@ -143,8 +143,6 @@ def parser():
     explain.add_argument("--spp", type=int, help="samples per pixel (n x n camera rays)")
     explain.add_argument("--aa", type=int, help="n: n x n camera rays at the sub-cell centres")
     explain.add_argument("--max-depth", type=int, help="surface interactions per branch")
-    explain.add_argument("--variant", help="the variant whose render is explained (mono: explained "
-                                           "in scalar_mono, any other in scalar_rgb)")
     explain.add_argument("--json", action="store_true", help="print the trees as JSON")
     explain.add_argument("--plot", metavar="OUT.png", help="draw one camera ray's tree to a PNG")
     explain.add_argument("--ray", type=int, default=1, metavar="K",
@@ -385,7 +383,7 @@ def command_explain(args) -> int:
         require("matplotlib")
     options = read_options(args.scene, size=args.size, spp=args.spp, aa=args.aa, max_depth=args.max_depth,
                            extra=defines(args.defines))
-    start(explain.scalar_variant_for(args.variant))
+    start(explain.VARIANT)
     explanation = explain.explain(options, args.pixel)
     count = len(explanation.rays)
     if not 1 <= args.ray <= count:

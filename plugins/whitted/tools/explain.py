@@ -36,6 +36,7 @@ from ..render.options import RenderOptions
 
 KIND_LABELS = {"camera": "camera", "reflected": "reflected", "refracted": "refracted",
                "passthrough": "pass-through", "shadow": "shadow"}
+VARIANT = "scalar_rgb"  # the one scalar variant Mitsuba ships with colour (no scalar_mono)
 SUM_TOLERANCE = 1e-5  # the recorded contributions against the integrator's value (relative to max(1, |v|))
 
 
@@ -77,7 +78,7 @@ def parse_pixel(text: str, width: int, height: int) -> tuple[int, int]:
 
 def explain(options: RenderOptions, pixel: str) -> Explanation:
     """The ray trees of ``pixel`` ('X,Y') of the scene ``options`` describes (after
-    `whitted.render.start` of the scalar variant: `scalar_variant_for`)."""
+    `whitted.render.start` of `VARIANT`)."""
     import mitsuba as mi
 
     from ..integrators.recording import RayTree
@@ -121,12 +122,6 @@ def explain(options: RenderOptions, pixel: str) -> Explanation:
                                f"the integrator returned {list(value)} (a recorder bug: please report)")
     return Explanation(options.path, (x, y), (width, height), mi.variant(), side,
                        values.mean(axis=0).tolist(), recorder.roots, values.tolist(), positions, note)
-
-
-def scalar_variant_for(variant: str | None) -> str:
-    """The scalar variant that explains a render in ``variant``: scalar_mono for a mono one,
-    scalar_rgb otherwise (a spectral render's tree is shown in RGB)."""
-    return "scalar_mono" if variant is not None and "mono" in variant else "scalar_rgb"
 
 
 # ---- Text --------------------------------------------------------------------------------------
