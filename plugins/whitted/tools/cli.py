@@ -185,7 +185,7 @@ def parser():
     check = commands.add_parser(
         "check", help="check your own tracer's image of a stage: PASS or FAIL, and a heat map",
         description=f"Render the stage (or scene) at the image's size with this project's engine and "
-                    f"say PASS or FAIL: PASS when at most {SHARE_LIMIT * 100:g} %% of the pixels "
+                    f"say PASS or FAIL: PASS when at most {SHARE_LIMIT * 100:g} % of the pixels "
                     f"(at least 1 pixel) are off by more than CIEDE2000 {DE_LIMIT:g} from the colours "
                     f"the scene shows within 2/3 of a pixel (supersampled stages: in the 3x3 pixels "
                     f"around) and the mean difference is at most {MEAN_LIMIT:g}. Writes where they "

@@ -1,9 +1,20 @@
 """Comparing two renders: the metrics behind ``whitted compare``.
 
-    whitted compare A.exr B.exr [--json] [--map OUT.png] [--max-flip X] [--max-de X]
+    whitted compare A B [--json] [--map OUT.png] [--max-flip X] [--max-de X]
 
-A is the reference, B the image under test (FLIP is not quite symmetric). Both are linear RGB EXR
-files of one size. The metrics (`compare_images`):
+A is the reference, B the image under test (FLIP is not quite symmetric), of one size, each an EXR
+or a PNG file, in any mix (`read_image` tells them by their contents, not their names):
+
+- EXR: linear RGB as it is (the R, G, B channels; alpha is ignored);
+- PNG: what a student's tracer writes: 8-bit sRGB, decoded to linear by the project's sRGB curve
+  (`whitted.images.colour`, IEC 61966-2-1). RGB, grey (broadcast to RGB) and palette files are
+  read; an alpha channel only where every pixel is opaque (what would a transparent pixel be
+  compared as?). A 16-bit PNG is decoded from sRGB too (grey at 16 bits; RGB as Pillow reads it,
+  its high byte). Colour profiles and gAMA chunks are not read: a PNG is taken to be sRGB.
+- JPEG is refused: its lossy compression moves every pixel by more than the checks allow.
+
+Any other file, a missing one or two sizes is one line naming the file (`WhittedError`).
+The metrics (`compare_images`):
 
 ==================  ==============================================================================
 ``flip_mean``       mean LDR-FLIP error (NVIDIA's flip-evaluator, default 67 pixels per degree) of
@@ -42,7 +53,8 @@ from ..errors import WhittedError
 from ..images.atomic import check_folder, write_whole
 from ..images.colour import colour_science, linear_to_srgb  # (linear_to_srgb clamps to [0, 1] first)
 from ..images.exr import read_exr
-from ..images.png import write_png
+from ..images.png import read_png, write_png
+from ..images.textures import decoding_table  # the sRGB curve's value of every 8- or 16-bit level
 
 METRICS = ("flip_mean", "de2000_mean", "de2000_p99", "rmse", "max_abs", "frac_over_0_01",
            "mean_abs", "nonfinite")
@@ -131,22 +143,58 @@ def compare_images(a, b) -> dict:
 
 # ---- Files -------------------------------------------------------------------------------------
 
+EXR_SIGNATURE = b"\x76\x2f\x31\x01"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+JPEG_SIGNATURE = b"\xff\xd8\xff"
+
+
 def read_image(path) -> np.ndarray:
-    """An EXR file's RGB as float32 (H, W, 3); `WhittedError` naming the file when it cannot be."""
+    """An EXR or PNG file's linear RGB as float32 (H, W, 3) (see the module docstring for what is
+    read and how); `WhittedError` naming the file when it cannot be."""
     path = Path(path)
     if not path.exists():
         raise WhittedError(f"{path}: file not found")
     if not path.is_file():
         raise WhittedError(f"{path}: not a file")
-    image = read_exr(path)  # "not a readable EXR file" for anything else
+    try:
+        with path.open("rb") as file:
+            head = file.read(8)
+    except OSError as exc:
+        raise WhittedError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if head.startswith(PNG_SIGNATURE):
+        image = read_png_linear(path)
+    elif head.startswith(JPEG_SIGNATURE):
+        raise WhittedError(f"{path}: is a JPEG file; JPEG's lossy compression changes every pixel "
+                           f"by more than a comparison allows: save the image as PNG")
+    elif head.startswith(EXR_SIGNATURE) or path.suffix.lower() == ".exr":
+        image = read_exr(path)  # "not a readable EXR file" for a damaged one
+    else:
+        raise WhittedError(f"{path}: not an EXR or PNG image file")
     if image.ndim != 3 or image.shape[0] == 0 or image.shape[1] == 0:
         raise WhittedError(f"{path}: image has zero size")
     return image
 
 
+def read_png_linear(path) -> np.ndarray:
+    """A PNG file's colours as linear float32 RGB (H, W, 3): sRGB-decoded (8 or 16 bits), grey
+    broadcast; an alpha channel must be opaque everywhere, and is then dropped."""
+    pixels = read_png(path)  # (H, W, C) stored values; one line for a damaged file
+    if pixels.shape[2] in (2, 4):  # grey + alpha, RGB + alpha
+        alpha, opaque = pixels[..., -1], np.iinfo(pixels.dtype).max
+        clear = alpha < opaque
+        if clear.any():
+            row, col = (int(v) for v in np.argwhere(clear)[0])
+            raise WhittedError(f"{path}: has transparent pixels (alpha below {opaque} at "
+                               f"{int(clear.sum())} pixels, the first at x={col}, y={row}); save "
+                               f"the image without alpha (RGB) or with every pixel opaque")
+        pixels = pixels[..., :-1]
+    colour = pixels if pixels.shape[2] == 3 else np.repeat(pixels, 3, axis=2)
+    return decoding_table(pixels.dtype)[colour].astype(np.float32)
+
+
 def compare_files(path_a, path_b, with_images: bool = False):
-    """`compare_images` of two EXR files (A the reference); with ``with_images`` also the two
-    images: (metrics, A, B)."""
+    """`compare_images` of two image files, EXR or PNG in any mix (`read_image`; A the
+    reference); with ``with_images`` also the two images: (metrics, A, B)."""
     a, b = read_image(path_a), read_image(path_b)
     if a.shape != b.shape:
         raise WhittedError(f"{path_a} ({_size(a)}) and {path_b} ({_size(b)}) differ in size")
