@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import whitted_cli
+from conftest import scene_xml, whitted_cli, write_scene
 from whitted.errors import WhittedError
 from whitted.images.colour import srgb_to_linear, to_srgb8
 from whitted.images.exr import encode_exr
@@ -35,11 +35,9 @@ def save(path: Path, pixels) -> Path:
 
 @pytest.fixture(scope="module")
 def renders(tmp_path_factory):
-    """Our own renders (EXR + PNG, as `whitted render` writes them) at 32 x 32: stage 04, stage 04
-    with its light at half intensity, stage 05 (the stage before 06)."""
+    """Our own renders (EXR + PNG, as `whitted render` writes them) at 32 x 32: stages 04, 05 and 06."""
     folder = tmp_path_factory.mktemp("renders")
     for name, scene, extra in (("own04", "stages/04_shadows", []),
-                               ("dim04", "stages/04_shadows", ["-D", "light_intensity=0.5"]),
                                ("own05", "stages/05_cube", []),
                                ("own06", "stages/06_floor_texture", [])):
         assert main(["render", scene, "--size", SIZE, "-o", str(folder / f"{name}.exr"), *extra]) == 0
@@ -194,12 +192,24 @@ def test_an_upside_down_image_fails_with_a_hint(renders, tmp_path, capsys):
     assert any(hint.startswith("upside down it passes") for hint in report["hints"]), report["hints"]
 
 
-def test_defines_set_the_stage_the_image_is_checked_against(renders, capsys):
-    image = renders / "dim04.png"  # rendered with -D light_intensity=0.5
-    status, out, _ = run(capsys, "check", image, "--stage", "04")
-    assert status == 1 and "mean ΔE2000" in out, out
-    status, out, _ = run(capsys, "check", image, "--stage", "04", "-D", "light_intensity=0.5")
-    assert status == 0, out
+LIT_SPHERE = """
+    <default name="intensity" value="1"/>
+    <emitter type="point"><point name="position" x="3" y="4" z="2"/><rgb name="intensity" value="$intensity"/></emitter>
+    <shape type="sphere"><point name="center" x="0" y="0" z="-4"/><float name="radius" value="1"/>
+        <bsdf type="phong"><rgb name="diffuse_reflectance" value="0.8, 0.4, 0.2"/></bsdf></shape>
+    <shape type="rectangle"><transform name="to_world"><scale value="20"/><translate z="-9"/></transform>
+        <bsdf type="phong"><rgb name="diffuse_reflectance" value="0.3, 0.5, 0.7"/></bsdf></shape>
+"""
+
+
+def test_defines_set_the_scene_the_image_is_checked_against(tmp_path, capsys):
+    scene = write_scene(tmp_path, scene_xml(LIT_SPHERE, width=32, height=32))
+    assert main(["render", str(scene), "-D", "intensity=0.5", "-o", str(tmp_path / "dim.exr")]) == 0
+    image = tmp_path / "dim.png"
+    status, out, _ = run(capsys, "check", image, "--scene", scene)
+    assert status == 1 and "mean ΔE2000" in out, out  # half the light everywhere
+    status, out, _ = run(capsys, "check", image, "--scene", scene, "-D", "intensity=0.5")
+    assert status == 0 and out.startswith(f"PASS: {image} against scene {scene} at 32x32"), out
 
 
 def test_a_scene_instead_of_a_stage(renders, capsys):
