@@ -171,7 +171,8 @@ def image(props, plugin: str, wrap_mode: str = "repeat") -> mi.Texture:
     if os.path.isdir(resolved):
         fail(plugin, "filename", f"names a folder, not an image file: '{filename}'")
     if not os.path.isfile(resolved):
-        fail(plugin, "filename", f"names a file that does not exist: '{filename}'")
+        looked = ", ".join(dict.fromkeys(os.path.abspath(str(folder)) for folder in mi.file_resolver()))
+        fail(plugin, "filename", f"names a file that does not exist: '{filename}' (looked in {looked})")
     try:
         return mi.load_dict({"type": "bitmap", "filename": resolved, "wrap_mode": wrap_mode},
                             parallel=False)

@@ -347,7 +347,7 @@ class Reader:
         if path.is_dir():
             self.fail(elem, f"texture file '{filename}' is a folder, not an image file")
         if not path.is_file():
-            self.fail(elem, f"texture file '{path}' not found")
+            self.fail(elem, f"texture file '{filename}' not found ({self.scene_file.looked_in()})")
         try:  # raw: the stored values as they are, no sRGB decode
             return Bitmap(read_texture(path, raw=raw))
         except WhittedError as exc:

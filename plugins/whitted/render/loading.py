@@ -19,6 +19,7 @@ import mitsuba as mi
 from ..errors import WhittedError
 from ..plugin.classes import is_plugin
 from ..scene.file import SceneFile
+from ..scene.shipped import search_folders
 
 
 def mitsuba_message(error: Exception) -> str:
@@ -44,9 +45,17 @@ def load_into_mitsuba(scene: SceneFile, overrides: dict[str, object] | None = No
     When its integrator is ``whitted`` (and ``inspect``: False when another integrator will
     render it), the integrator reads the scene (`Whitted.inspect`): what it cannot render raises
     here, at load, not half-way through a render.
+
+    The shipped scenes' folders (`whitted.scene.shipped.search_folders`) are appended to Mitsuba's
+    file resolver, once a process, so that Mitsuba finds a copied scene's textures where
+    `SceneFile.resolve` does: beside the scene first, the shipped ones last.
     """
     path = scene.path
     values = scene.overrides(overrides)
+    resolver = mi.file_resolver()
+    for folder in search_folders():
+        if str(folder) not in {str(known) for known in resolver}:
+            resolver.append(str(folder))
     try:
         mitsuba_scene = mi.load_file(str(path), parallel=False, **values)
     except RuntimeError as exc:

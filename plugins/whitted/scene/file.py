@@ -13,7 +13,9 @@ the same way, as Mitsuba 3.9's loader does:
   each include prepends its file's folder); includes nest at most 15 deep.
 - a ``<path value="..."/>`` at the top adds its folder to the search of what follows, and of the
   scene's textures (`SceneFile.resolve`: a texture's relative name is looked for in those folders,
-  the scene's own folder and the current one, in that order).
+  the scene's own folder and the current one, in that order, and last in the shipped scenes'
+  folders, `whitted.scene.shipped.search_folders`, which the Mitsuba side appends to Mitsuba's
+  file resolver: so a copy of a shipped scene finds the shipped textures from anywhere).
 - ``<default name="spp" value="4"/>`` declares a parameter the scene uses as ``$spp``; when a name
   is declared twice, the first declaration counts. An override (``--spp 16``, ``-D spp=16``)
   replaces the declared value; one that the scene does not declare, or declares but uses nowhere
@@ -31,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import WhittedError
+from . import shipped
 
 SCENE_VERSION = "3.0.0"
 PARAMETER = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")  # $name, as Mitsuba's loader reads it
@@ -70,12 +73,21 @@ class SceneFile:
         """The file an element was written in (the scene, or a file it includes)."""
         return self.origins.get(node, self.path)
 
+    def folders(self) -> list[Path]:
+        """Where a relative name of a file the scene names is looked for, in order: the <path>
+        folders, the scene's folder and the current one (as Mitsuba's file resolver), then the
+        shipped scenes' folders (`whitted.scene.shipped.search_folders`)."""
+        return [*self.search, self.path.parent, Path.cwd(), *shipped.search_folders()]
+
     def resolve(self, filename: str) -> Path:
         """A file the scene names (a texture), found as Mitsuba's file resolver finds it: an
-        absolute name as it is; a relative one in the <path> folders, the scene's folder and the
-        current one, the first where it exists (else the name as it is, relative to the current
-        folder, where it will not be found)."""
-        return resolve(filename, [*self.search, self.path.parent, Path.cwd()])
+        absolute name as it is; a relative one in `folders`, the first where it exists (else the
+        name as it is, relative to the current folder, where it will not be found)."""
+        return resolve(filename, self.folders())
+
+    def looked_in(self) -> str:
+        """The folders `resolve` searches, for a message: 'looked in A, B, C'."""
+        return "looked in " + ", ".join(dict.fromkeys(str(folder.resolve()) for folder in self.folders()))
 
 
 def resolve(filename: str, folders: list[Path]) -> Path:

@@ -4,11 +4,14 @@ They live in the project's scenes/ folder and are installed with the package as 
 (pyproject.toml maps the one onto the other), so that an installed ``whitted`` finds them from
 any directory: ``whitted stages`` renders the shipped stages, and ``whitted render brief`` (or
 ``brief.xml``, ``stages/04_shadows``, ``04_shadows``, ``mitsuba/cornell_box``) a shipped scene by
-its name, where no file of that name is found first. Neither Mitsuba nor numpy is imported.
+its name, where no file of that name is found first. A file a scene names (a texture) that is
+not found beside the scene is looked for in the shipped scenes' folders last (`search_folders`),
+so that a copy of a shipped scene renders anywhere. Neither Mitsuba nor numpy is imported.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -21,6 +24,17 @@ def folder() -> Path:
 def stages() -> Path:
     """The folder of the feature stages' scenes."""
     return folder() / "stages"
+
+
+@lru_cache(maxsize=1)
+def search_folders() -> tuple[Path, ...]:
+    """The last places where a relative file name of a scene (a texture) is looked for: the shipped
+    scenes' folder, then each of its folders that holds a scene. A copy of a shipped scene made
+    anywhere thus finds the shipped textures by the name it gives them: ``textures/floor.png``
+    (brief.xml) in the scenes' folder, ``../textures/floor.png`` (a stage) from scenes/stages/."""
+    root = folder()
+    inner = sorted({path.parent for path in root.rglob("*.xml")} - {root})
+    return (root, *inner)
 
 
 def names() -> list[str]:
