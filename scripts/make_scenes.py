@@ -7,6 +7,11 @@ that the committed files are what it writes.
 
 Layout (world units, as a graphics course has it): the camera at the origin looking down -z,
 a floor at y = -15 from z = -10 to -200, the point light at (15, 20, -20).
+
+What a learner turns is a ``<default>`` of every stage that has the thing it turns (LEARNER), so
+that ``whitted render scenes/stages/03_specular.xml -D exponent=5`` works, with the same name in
+every stage (docs/course.md). Every light, shape and material has an id, so that its key in
+``mi.traverse`` is ``light.position`` or ``big.reflectivity``, not ``object_93982892103856...``.
 """
 
 from __future__ import annotations
@@ -33,11 +38,33 @@ STAGES = [
 ]
 
 
+# What a learner turns, as -D NAME=VALUE: (name, the value the stage has, from which stage on).
+LEARNER = [
+    ("light_x", "15", 2), ("light_y", "20", 2), ("light_z", "-20", 2),  # the point light's position
+    ("light_intensity", "1", 2),           # its intensity I (one number, or "r, g, b")
+    ("exponent", "50", 3),                 # the Phong exponent of every highlight
+    ("reflectivity", "0.8", 7),            # the mirror sphere's reflectivity
+    ("ior", "1.5", 8),                     # the glass sphere's index of refraction
+    ("transmittance", "0.3, 0.7, 0.3", 10),  # what the pass-through sphere lets through
+]
+
+
 def stage_index(name: str) -> int:
     return [stage for stage, _ in STAGES].index(name) + 1
 
 
-def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, shadows: bool) -> str:
+def learner_defaults(k: int) -> str:
+    """The <default>s of stage k that a learner turns (LEARNER), with a comment saying so."""
+    names = [(name, value) for name, value, first in LEARNER if k >= first]
+    if not names:
+        return ""
+    lines = "".join(f'    <default name="{name}" value="{value}"/>\n' for name, value in names)
+    return ("    <!-- What a learner turns, with -D NAME=VALUE (docs/course.md) -->\n"
+            + lines)
+
+
+def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, shadows: bool,
+           k: int) -> str:
     return f"""<?xml version="1.0" encoding="utf-8"?>
 <!-- {title}
      {comment} -->
@@ -46,7 +73,7 @@ def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, s
     <default name="height" value="512"/>
     <default name="spp" value="{spp}"/>
     <default name="max_depth" value="6"/>
-
+{learner_defaults(k)}
     <integrator type="whitted">
         <integer name="max_depth" value="$max_depth"/>
         <rgb name="ambient" value="{ambient}"/>
@@ -54,7 +81,7 @@ def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, s
         <string name="shadow_mode" value="{shadow_mode}"/>
     </integrator>
 
-    <sensor type="perspective">
+    <sensor type="perspective" id="camera">
         <float name="fov" value="40"/>
         <transform name="to_world">
             <lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>
@@ -74,28 +101,28 @@ def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, s
 
 
 LIGHT = """
-    <emitter type="point">
-        <point name="position" x="15" y="20" z="-20"/>
-        <rgb name="intensity" value="1"/>
+    <emitter type="point" id="light">
+        <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
+        <rgb name="intensity" value="$light_intensity"/>
     </emitter>
 """
 
 
-def phong(id_: str, kd: str, ks: str, extra: str = "") -> str:
+def phong(id_: str, kd: str, ks: str, extra: str = "", exponent: str = "50") -> str:
     return f"""
     <bsdf type="phong" id="{id_}">
         <rgb name="diffuse_reflectance" value="{kd}"/>
         <rgb name="specular_reflectance" value="{ks}"/>
-        <float name="exponent" value="50"/>{extra}
+        <float name="exponent" value="{exponent}"/>{extra}
     </bsdf>
 """
 
 
-def sphere(comment: str, center: tuple, radius: float, material: str) -> str:
+def sphere(comment: str, center: tuple, radius: float, material: str, id_: str) -> str:
     x, y, z = center
     return f"""
     <!-- {comment} -->
-    <shape type="sphere">
+    <shape type="sphere" id="{id_}">
         <point name="center" x="{x}" y="{y}" z="{z}"/>
         <float name="radius" value="{radius}"/>
         <ref id="{material}"/>
@@ -103,8 +130,8 @@ def sphere(comment: str, center: tuple, radius: float, material: str) -> str:
 """
 
 
-def rectangle(transform: str, material: str, indent: str = "    ") -> str:
-    return f"""{indent}<shape type="rectangle">
+def rectangle(transform: str, material: str, id_: str, indent: str = "    ") -> str:
+    return f"""{indent}<shape type="rectangle" id="{id_}">
 {indent}    <transform name="to_world">
 {indent}        {transform}
 {indent}    </transform>
@@ -119,14 +146,15 @@ WALL_TRANSFORM = ('<scale x="70" y="12.5" z="1"/> <rotate y="1" angle="90"/> '
                   '<translate x="-25" y="-2.5" z="-130"/>')
 
 # The cube: the six faces of [-1, 1]^3, each a rectangle turned outward, then scaled by 4,
-# turned 30 degrees about y and moved to (13, -11, -95): it stands on the floor.
+# turned 30 degrees about y and moved to (13, -11, -95): it stands on the floor. Each face's id
+# says which it is before the turn (+z faces the camera).
 CUBE_FACES = [
-    ("+z", '<translate z="1"/>'),
-    ("-z", '<rotate y="1" angle="180"/> <translate z="-1"/>'),
-    ("+x", '<rotate y="1" angle="90"/> <translate x="1"/>'),
-    ("-x", '<rotate y="1" angle="-90"/> <translate x="-1"/>'),
-    ("+y", '<rotate x="1" angle="-90"/> <translate y="1"/>'),
-    ("-y", '<rotate x="1" angle="90"/> <translate y="-1"/>'),
+    ("+z", "cube_front", '<translate z="1"/>'),
+    ("-z", "cube_back", '<rotate y="1" angle="180"/> <translate z="-1"/>'),
+    ("+x", "cube_right", '<rotate y="1" angle="90"/> <translate x="1"/>'),
+    ("-x", "cube_left", '<rotate y="1" angle="-90"/> <translate x="-1"/>'),
+    ("+y", "cube_top", '<rotate x="1" angle="-90"/> <translate y="1"/>'),
+    ("-y", "cube_bottom", '<rotate x="1" angle="90"/> <translate y="-1"/>'),
 ]
 CUBE_PLACE = '<scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>'
 
@@ -138,8 +166,8 @@ CUBE_OVERLAP = '<scale x="1.00001" y="1.00001"/>'
 
 def cube() -> str:
     faces = "".join(
-        f"    <!-- cube face {label} -->\n" + rectangle(f"{CUBE_OVERLAP} {face} {CUBE_PLACE}", "orange")
-        for label, face in CUBE_FACES)
+        f"    <!-- cube face {label} -->\n" + rectangle(f"{CUBE_OVERLAP} {face} {CUBE_PLACE}", "orange", id_)
+        for label, id_, face in CUBE_FACES)
     return ("\n    <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray "
             "slips between two -->\n" + faces)
 
@@ -152,7 +180,7 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
     mode = shadow_mode or ("tinted" if k >= 13 else "opaque")
     comment = f"Stage {k} of {len(STAGES)}: {title}."
     xml = header(f"whitted-mitsuba: {name}", comment, spp=4 if k >= 12 else 1, shadow_mode=mode,
-                 ambient="0.2" if lit else "1", shadows=k >= 4)
+                 ambient="0.2" if lit else "1", shadows=k >= 4, k=k)
     if lit:
         xml += LIGHT
 
@@ -172,19 +200,20 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
 """
     else:
         xml += phong("floor", "0.6, 0.6, 0.6", "0")
+    exponent = "$exponent" if k >= 3 else "50"  # (the floor has no highlight: its 50 is no knob)
     if k >= 7:
         xml += phong("big", "0.15, 0.15, 0.15", specular, """
-        <rgb name="reflectivity" value="0.8"/>""")
+        <rgb name="reflectivity" value="$reflectivity"/>""", exponent)
     else:
-        xml += phong("big", "0.1, 0.2, 0.9", specular)
-    xml += phong("red", "0.9, 0.1, 0.1", specular)
+        xml += phong("big", "0.1, 0.2, 0.9", specular, exponent=exponent)
+    xml += phong("red", "0.9, 0.1, 0.1", specular, exponent=exponent)
     if k >= 5:
-        xml += phong("orange", "1, 0.5, 0", specular)
+        xml += phong("orange", "1, 0.5, 0", specular, exponent=exponent)
     if k >= 8:
         xml += """
     <!-- Glass: black itself, all its look from the Fresnel-weighted reflected and refracted rays -->
     <bsdf type="dielectric" id="glass">
-        <float name="int_ior" value="1.5"/>
+        <float name="int_ior" value="$ior"/>
         <float name="ext_ior" value="1.0"/>
     </bsdf>
 """
@@ -203,10 +232,11 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
         xml += """
     <!-- Pass-through transparency: 70 % of green light goes straight through, unbent -->
     <bsdf type="passthrough" id="clear_green">
-        <rgb name="transmittance" value="0.3, 0.7, 0.3"/>
-        <bsdf type="phong">
+        <rgb name="transmittance" value="$transmittance"/>
+        <bsdf type="phong" id="clear_green_surface">
             <rgb name="diffuse_reflectance" value="0.1, 0.5, 0.1"/>
             <rgb name="specular_reflectance" value="1"/>
+            <float name="exponent" value="$exponent"/>
         </bsdf>
     </bsdf>
 """
@@ -218,26 +248,26 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
             <string name="filename" value="../textures/globe.png"/>
         </texture>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
+        <float name="exponent" value="$exponent"/>
         <rgb name="reflectivity" value="0.2"/>
     </bsdf>
 """
 
     # ---- Shapes ----
-    xml += "\n    <!-- The floor, y = -15 -->\n" + rectangle(FLOOR_TRANSFORM, "floor")
-    xml += sphere("The big sphere", (-3, -2, -120), 13, "big")
-    xml += sphere("A small red sphere", (-19, -11, -95), 4, "red")
+    xml += "\n    <!-- The floor, y = -15 -->\n" + rectangle(FLOOR_TRANSFORM, "floor", "floor_plane")
+    xml += sphere("The big sphere", (-3, -2, -120), 13, "big", "big_sphere")
+    xml += sphere("A small red sphere", (-19, -11, -95), 4, "red", "red_sphere")
     if k >= 5:
         xml += cube()
     if k >= 8:
-        xml += sphere("The glass sphere", (3, -10, -60), 5, "glass")
+        xml += sphere("The glass sphere", (3, -10, -60), 5, "glass", "glass_sphere")
     if k >= 9:
         xml += "\n    <!-- The side wall, x = -25, with the procedural pattern -->\n" + rectangle(
-            WALL_TRANSFORM, "pattern")
+            WALL_TRANSFORM, "pattern", "side_wall")
     if k >= 10:
-        xml += sphere("The transparent sphere", (11, -8, -72), 4.5, "clear_green")
+        xml += sphere("The transparent sphere", (11, -8, -72), 4.5, "clear_green", "clear_sphere")
     if k >= 11:
-        xml += sphere("The textured sphere", (-8, -10, -55), 4.5, "globe")
+        xml += sphere("The textured sphere", (-8, -10, -55), 4.5, "globe", "globe_sphere")
     return xml + "</scene>\n"
 
 

@@ -14,7 +14,7 @@
         <string name="shadow_mode" value="opaque"/>
     </integrator>
 
-    <sensor type="perspective">
+    <sensor type="perspective" id="camera">
         <float name="fov" value="40"/>
         <transform name="to_world">
             <lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>
@@ -50,7 +50,7 @@
     </bsdf>
 
     <!-- The floor, y = -15 -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="floor_plane">
         <transform name="to_world">
             <scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>
         </transform>
@@ -58,14 +58,14 @@
     </shape>
 
     <!-- The big sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="big_sphere">
         <point name="center" x="-3" y="-2" z="-120"/>
         <float name="radius" value="13"/>
         <ref id="big"/>
     </shape>
 
     <!-- A small red sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="red_sphere">
         <point name="center" x="-19" y="-11" z="-95"/>
         <float name="radius" value="4"/>
         <ref id="red"/>

@@ -6,6 +6,12 @@
     <default name="height" value="512"/>
     <default name="spp" value="1"/>
     <default name="max_depth" value="6"/>
+    <!-- What a learner turns, with -D NAME=VALUE (docs/course.md) -->
+    <default name="light_x" value="15"/>
+    <default name="light_y" value="20"/>
+    <default name="light_z" value="-20"/>
+    <default name="light_intensity" value="1"/>
+    <default name="exponent" value="50"/>
 
     <integrator type="whitted">
         <integer name="max_depth" value="$max_depth"/>
@@ -14,7 +20,7 @@
         <string name="shadow_mode" value="opaque"/>
     </integrator>
 
-    <sensor type="perspective">
+    <sensor type="perspective" id="camera">
         <float name="fov" value="40"/>
         <transform name="to_world">
             <lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>
@@ -31,9 +37,9 @@
         </sampler>
     </sensor>
 
-    <emitter type="point">
-        <point name="position" x="15" y="20" z="-20"/>
-        <rgb name="intensity" value="1"/>
+    <emitter type="point" id="light">
+        <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
+        <rgb name="intensity" value="$light_intensity"/>
     </emitter>
 
     <bsdf type="phong" id="floor">
@@ -45,17 +51,17 @@
     <bsdf type="phong" id="big">
         <rgb name="diffuse_reflectance" value="0.1, 0.2, 0.9"/>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
+        <float name="exponent" value="$exponent"/>
     </bsdf>
 
     <bsdf type="phong" id="red">
         <rgb name="diffuse_reflectance" value="0.9, 0.1, 0.1"/>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
+        <float name="exponent" value="$exponent"/>
     </bsdf>
 
     <!-- The floor, y = -15 -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="floor_plane">
         <transform name="to_world">
             <scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>
         </transform>
@@ -63,14 +69,14 @@
     </shape>
 
     <!-- The big sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="big_sphere">
         <point name="center" x="-3" y="-2" z="-120"/>
         <float name="radius" value="13"/>
         <ref id="big"/>
     </shape>
 
     <!-- A small red sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="red_sphere">
         <point name="center" x="-19" y="-11" z="-95"/>
         <float name="radius" value="4"/>
         <ref id="red"/>

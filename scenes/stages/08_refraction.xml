@@ -6,6 +6,14 @@
     <default name="height" value="512"/>
     <default name="spp" value="1"/>
     <default name="max_depth" value="6"/>
+    <!-- What a learner turns, with -D NAME=VALUE (docs/course.md) -->
+    <default name="light_x" value="15"/>
+    <default name="light_y" value="20"/>
+    <default name="light_z" value="-20"/>
+    <default name="light_intensity" value="1"/>
+    <default name="exponent" value="50"/>
+    <default name="reflectivity" value="0.8"/>
+    <default name="ior" value="1.5"/>
 
     <integrator type="whitted">
         <integer name="max_depth" value="$max_depth"/>
@@ -14,7 +22,7 @@
         <string name="shadow_mode" value="opaque"/>
     </integrator>
 
-    <sensor type="perspective">
+    <sensor type="perspective" id="camera">
         <float name="fov" value="40"/>
         <transform name="to_world">
             <lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>
@@ -31,9 +39,9 @@
         </sampler>
     </sensor>
 
-    <emitter type="point">
-        <point name="position" x="15" y="20" z="-20"/>
-        <rgb name="intensity" value="1"/>
+    <emitter type="point" id="light">
+        <point name="position" x="$light_x" y="$light_y" z="$light_z"/>
+        <rgb name="intensity" value="$light_intensity"/>
     </emitter>
 
     <!-- The brief's planar floor mapping: s = (x - a1) / (a2 - a1), t = (z - b1) / (b2 - b1) -->
@@ -50,30 +58,30 @@
     <bsdf type="phong" id="big">
         <rgb name="diffuse_reflectance" value="0.15, 0.15, 0.15"/>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
-        <rgb name="reflectivity" value="0.8"/>
+        <float name="exponent" value="$exponent"/>
+        <rgb name="reflectivity" value="$reflectivity"/>
     </bsdf>
 
     <bsdf type="phong" id="red">
         <rgb name="diffuse_reflectance" value="0.9, 0.1, 0.1"/>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
+        <float name="exponent" value="$exponent"/>
     </bsdf>
 
     <bsdf type="phong" id="orange">
         <rgb name="diffuse_reflectance" value="1, 0.5, 0"/>
         <rgb name="specular_reflectance" value="1"/>
-        <float name="exponent" value="50"/>
+        <float name="exponent" value="$exponent"/>
     </bsdf>
 
     <!-- Glass: black itself, all its look from the Fresnel-weighted reflected and refracted rays -->
     <bsdf type="dielectric" id="glass">
-        <float name="int_ior" value="1.5"/>
+        <float name="int_ior" value="$ior"/>
         <float name="ext_ior" value="1.0"/>
     </bsdf>
 
     <!-- The floor, y = -15 -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="floor_plane">
         <transform name="to_world">
             <scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>
         </transform>
@@ -81,14 +89,14 @@
     </shape>
 
     <!-- The big sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="big_sphere">
         <point name="center" x="-3" y="-2" z="-120"/>
         <float name="radius" value="13"/>
         <ref id="big"/>
     </shape>
 
     <!-- A small red sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="red_sphere">
         <point name="center" x="-19" y="-11" z="-95"/>
         <float name="radius" value="4"/>
         <ref id="red"/>
@@ -96,42 +104,42 @@
 
     <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray slips between two -->
     <!-- cube face +z -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_front">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <translate z="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -z -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_back">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="180"/> <translate z="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face +x -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_right">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="90"/> <translate x="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -x -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_left">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <rotate y="1" angle="-90"/> <translate x="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face +y -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_top">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="-90"/> <translate y="1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
         <ref id="orange"/>
     </shape>
     <!-- cube face -y -->
-    <shape type="rectangle">
+    <shape type="rectangle" id="cube_bottom">
         <transform name="to_world">
             <scale x="1.00001" y="1.00001"/> <rotate x="1" angle="90"/> <translate y="-1"/> <scale value="4"/> <rotate y="1" angle="30"/> <translate x="13" y="-11" z="-95"/>
         </transform>
@@ -139,7 +147,7 @@
     </shape>
 
     <!-- The glass sphere -->
-    <shape type="sphere">
+    <shape type="sphere" id="glass_sphere">
         <point name="center" x="3" y="-10" z="-60"/>
         <float name="radius" value="5"/>
         <ref id="glass"/>

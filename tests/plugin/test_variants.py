@@ -109,7 +109,8 @@ def test_the_brief_in_llvm_ad_spectral_is_within_the_stated_ciede2000_of_its_rgb
 CAUGHT = {
     "the red sphere turned green": {"kd": ('<rgb name="diffuse_reflectance" value="0.9, 0.1, 0.1"/>',
                                            '<rgb name="diffuse_reflectance" value="0.1, 0.9, 0.1"/>')},
-    "a warmer light": {"light": ('<rgb name="intensity" value="1"/>', '<rgb name="intensity" value="1, 0.9, 0.8"/>')},
+    "a warmer light": {"light": ('<default name="light_intensity" value="1"/>',
+                                 '<default name="light_intensity" value="1, 0.9, 0.8"/>')},
 }
 
 

@@ -165,10 +165,9 @@ def test_every_scene_the_reference_refuses_is_checked_against_mitsubas_integrato
 
 CHANGES = {
     # name: (text in brief.xml, replacement, metrics that must exceed their tolerance)
-    "light_moved_1_unit": ('<point name="position" x="15" y="20" z="-20"/>',
-                           '<point name="position" x="16" y="20" z="-20"/>',
+    "light_moved_1_unit": ('<default name="light_x" value="15"/>', '<default name="light_x" value="16"/>',
                            ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99")),
-    "glass_ior_1.45": ('<float name="int_ior" value="1.5"/>', '<float name="int_ior" value="1.45"/>',
+    "glass_ior_1.45": ('<default name="ior" value="1.5"/>', '<default name="ior" value="1.45"/>',
                        ("mean_abs", "frac_over_0_01", "de2000_mean", "de2000_p99")),
     "checker_floor": ('<string name="rounding" value="trunc"/>', '<string name="rounding" value="floor"/>',
                       ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99")),
@@ -225,7 +224,8 @@ BIG = (np.array([-3.0, -2.0, -120.0]), 13.0)
 RED = (np.array([-19.0, -11.0, -95.0]), 4.0)
 CUBE = (np.array([13.0, -11.0, -95.0]), 4.0 * math.sqrt(3.0))  # the cube's bounding sphere
 GEOMETRY_TEXT = ('<float name="fov" value="40"/>', '<lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>',
-                 '<point name="position" x="15" y="20" z="-20"/>', '<rgb name="intensity" value="1"/>',
+                 '<default name="light_x" value="15"/>', '<default name="light_y" value="20"/>',
+                 '<default name="light_z" value="-20"/>', '<default name="light_intensity" value="1"/>',
                  '<scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>',
                  '<point name="center" x="-3" y="-2" z="-120"/>', '<float name="radius" value="13"/>',
                  '<point name="center" x="-19" y="-11" z="-95"/>', '<float name="radius" value="4"/>')
@@ -238,7 +238,7 @@ def stage(number: int) -> Path:
     (path,) = (SCENES / "stages").glob(f"{number:02d}_*.xml")
     text = path.read_text()
     for snippet in GEOMETRY_TEXT:
-        if number == 1 and ("position" in snippet or "intensity" in snippet):
+        if number == 1 and "light_" in snippet:
             continue  # stage 01 has no light
         assert snippet in text, f"{path.name} changed ({snippet!r} not found): update the hand computations"
     assert f'<default name="spp" value="1"/>' in text

@@ -127,7 +127,7 @@ SCENE_CASES = [
      ["passthrough", "transmitance", "not a parameter"]),
     ("shadows_not_boolean", mutate(STAGE, '<boolean name="shadows" value="true"/>',
                                    '<string name="shadows" value="off"/>'), [], {}, ["shadows", "boolean"]),
-    ("light_position_nan", mutate(STAGE, 'x="15" y="20" z="-20"', 'x="nan" y="20" z="-20"'), [], {},
+    ("light_position_nan", mutate(STAGE, '<default name="light_x" value="15"/>', '<default name="light_x" value="nan"/>'), [], {},
      ["position", "finite"]),
     ("scale_zero", mutate(STAGE, '<scale x="25" y="95" z="1"/>', '<scale x="0" y="95" z="1"/>'), [], {},
      ["scale of 0"]),
