@@ -2,6 +2,7 @@
 
 Renders scenes/stages/03_specular.xml to out/03_specular.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 03".
 """
 import sys
 

@@ -2,6 +2,7 @@
 
 Renders scenes/stages/04_shadows.xml to out/04_shadows.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 04".
 """
 import sys
 

@@ -2,6 +2,7 @@
 
 Renders scenes/stages/06_floor_texture.xml to out/06_floor_texture.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 06".
 """
 import sys
 

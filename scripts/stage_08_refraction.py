@@ -2,6 +2,7 @@
 
 Renders scenes/stages/08_refraction.xml to out/08_refraction.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 08".
 """
 import sys
 

@@ -2,6 +2,7 @@
 
 Renders scenes/stages/09_checker.xml to out/09_checker.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 09".
 """
 import sys
 

@@ -2,6 +2,7 @@
 
 Renders scenes/stages/11_sphere_texture.xml to out/11_sphere_texture.exr and .png and prints its statistics line.
 Options: --size WxH, --variant V, --out DIR.
+What it adds, what to look for and what to try: docs/course.md, "Stage 11".
 """
 import sys
 
