@@ -97,7 +97,7 @@ class Params:
     """The children of one plugin element, taken by name; `done()` rejects whatever was not taken."""
 
     def __init__(self, reader: "Reader", elem):
-        self.r, self.elem, self.values, self.objects, self.taken = reader, elem, {}, [], set()
+        self.reader, self.elem, self.values, self.objects, self.taken = reader, elem, {}, [], set()
         for child in elem:
             if child.tag in VALUE_TAGS:
                 name = child.get("name")
@@ -116,13 +116,13 @@ class Params:
         child = self.values.get(name)
         if child is not None:
             if child.tag not in tags:
-                self.r.fail(child, f"parameter '{name}' must be given as <{'> or <'.join(tags)}>")
+                self.reader.fail(child, f"parameter '{name}' must be given as <{'> or <'.join(tags)}>")
             self.taken.add(name)
         return child
 
     def _value(self, child):
         if child.get("value") is None:
-            self.r.fail(child, "needs a 'value' attribute")
+            self.reader.fail(child, "needs a 'value' attribute")
         return child.get("value")
 
     def float(self, name, default, positive=False):
@@ -132,9 +132,9 @@ class Params:
         try:
             value = float(self._value(child))
         except ValueError:
-            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not a number")
+            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not a number")
         if not math.isfinite(value) or (positive and value <= 0):
-            self.r.fail(child, f"parameter '{name}' must be {'> 0' if positive else 'finite'}")
+            self.reader.fail(child, f"parameter '{name}' must be {'> 0' if positive else 'finite'}")
         return value
 
     def integer(self, name, default, minimum=None, maximum=None):
@@ -144,11 +144,11 @@ class Params:
         try:
             value = int(self._value(child))
         except ValueError:
-            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not an integer")
+            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not an integer")
         if minimum is not None and value < minimum:
-            self.r.fail(child, f"parameter '{name}' must be >= {minimum}")
+            self.reader.fail(child, f"parameter '{name}' must be >= {minimum}")
         if maximum is not None and value > maximum:
-            self.r.fail(child, f"parameter '{name}' must be <= {maximum}")
+            self.reader.fail(child, f"parameter '{name}' must be <= {maximum}")
         return value
 
     def boolean(self, name, default):
@@ -157,7 +157,7 @@ class Params:
             return default
         text = self._value(child).strip().lower()
         if text not in ("true", "false"):
-            self.r.fail(child, f"parameter '{name}' must be true or false")
+            self.reader.fail(child, f"parameter '{name}' must be true or false")
         return text == "true"
 
     def string(self, name, default, choices=None):
@@ -166,7 +166,7 @@ class Params:
             return default
         text = self._value(child)
         if choices is not None and text not in choices:
-            self.r.fail(child, f"parameter '{name}': '{text}' is not one of {', '.join(choices)}")
+            self.reader.fail(child, f"parameter '{name}': '{text}' is not one of {', '.join(choices)}")
         return text
 
     def rgb(self, name, default, unit=False):
@@ -178,28 +178,28 @@ class Params:
         except ValueError:
             value = []
         if len(value) not in (1, 3) or not all(map(math.isfinite, value)):
-            self.r.fail(child, f"parameter '{name}': '{child.get('value')}' is not one or three numbers")
+            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not one or three numbers")
         value = np.broadcast_to(np.asarray(value, float), 3).copy()
         if unit and not ((value >= 0) & (value <= 1)).all():
-            self.r.fail(child, f"parameter '{name}' must lie in [0, 1]")
+            self.reader.fail(child, f"parameter '{name}' must lie in [0, 1]")
         return value
 
     def point(self, name, default):
         child = self._take(name, ("point", "vector"))
-        return np.asarray(default, float) if child is None else self.r.vector(child, 0.0)
+        return np.asarray(default, float) if child is None else self.reader.vector(child, 0.0)
 
     def transform(self, name):
         child = self._take(name, ("transform",))
-        return np.eye(4) if child is None else self.r.transform(child)
+        return np.eye(4) if child is None else self.reader.transform(child)
 
     def texture(self, name, default, unit=False):
         """An rgb/float value or a nested (or referenced) texture named `name`."""
         for i, (obj_name, obj) in enumerate(self.objects):
             if obj_name == name:
                 if obj.tag != "texture":
-                    self.r.fail(obj, f"parameter '{name}' must be a texture, rgb or float")
+                    self.reader.fail(obj, f"parameter '{name}' must be a texture, rgb or float")
                 self.taken.add(i)
-                return self.r.texture(obj)
+                return self.reader.texture(obj)
         return Constant(self.rgb(name, default, unit=unit))
 
     def nested(self, tag):
@@ -211,10 +211,10 @@ class Params:
     def done(self):
         for name, child in self.values.items():
             if name not in self.taken:
-                self.r.fail(child, f"unsupported parameter of {describe(self.elem)} for the reference")
+                self.reader.fail(child, f"unsupported parameter of {describe(self.elem)} for the reference")
         for i, (_, obj) in enumerate(self.objects):
             if i not in self.taken:
-                self.r.fail(obj, f"unsupported inside {describe(self.elem)}")
+                self.reader.fail(obj, f"unsupported inside {describe(self.elem)}")
 
 
 class Reader:
@@ -297,12 +297,12 @@ class Reader:
     def texture(self, elem):
         if elem in self.cache:
             return self.cache[elem]
-        p, kind = Params(self, elem), elem.get("type")
+        params, kind = Params(self, elem), elem.get("type")
         if kind == "bitmap":
-            tex = self.bitmap(p)
+            tex = self.bitmap(params)
         elif kind in ("planar", "spheremap"):
-            images = p.nested("texture")
-            filename = p.string("filename", None)
+            images = params.nested("texture")
+            filename = params.string("filename", None)
             if len(images) + (filename is not None) != 1 or any(i.get("type") != "bitmap" for i in images):
                 self.fail(elem, "needs exactly one image: a nested bitmap named 'image' or a 'filename'")
             image = self.texture(images[0]) if images else self.load_image(elem, filename, False)
@@ -311,34 +311,34 @@ class Reader:
             if kind == "spheremap":
                 tex = Spheremap(image)
             else:
-                a, b = self.axes(p, "xz")
-                lo, hi = p.point("min", (0.0, 0.0, 0.0)), p.point("max", (1.0, 1.0, 0.0))  # the plugin's
+                a, b = self.axes(params, "xz")
+                lo, hi = params.point("min", (0.0, 0.0, 0.0)), params.point("max", (1.0, 1.0, 0.0))  # the plugin's
                 if lo[0] == hi[0] or lo[1] == hi[1]:
                     self.fail(elem, "needs points 'min' and 'max' with min.x != max.x, min.y != max.y")
                 tex = Planar(a, b, (lo[0], lo[1]), (hi[0], hi[1]), image)
         elif kind == "checker3d":
-            tex = Checker3d(p.rgb("color0", 0.0), p.rgb("color1", (0.8, 0.0, 0.8)), *self.axes(p, "yz"),
-                            p.float("scale", 1.0, positive=True),
-                            p.string("rounding", "trunc", ("trunc", "floor")))
+            tex = Checker3d(params.rgb("color0", 0.0), params.rgb("color1", (0.8, 0.0, 0.8)), *self.axes(params, "yz"),
+                            params.float("scale", 1.0, positive=True),
+                            params.string("rounding", "trunc", ("trunc", "floor")))
         else:
             self.fail(elem, "unsupported texture type (bitmap, planar, checker3d, spheremap)")
-        p.done()
+        params.done()
         self.cache[elem] = tex
         return tex
 
-    def axes(self, p, default):
-        axes = p.string("axes", default)
+    def axes(self, params, default):
+        axes = params.string("axes", default)
         if len(axes) != 2 or axes[0] == axes[1] or not set(axes) <= set(AXES):
-            self.fail(p.elem, f"parameter 'axes': '{axes}' must be two different letters of x, y, z")
+            self.fail(params.elem, f"parameter 'axes': '{axes}' must be two different letters of x, y, z")
         return AXES[axes[0]], AXES[axes[1]]
 
-    def bitmap(self, p):
-        filename = p.string("filename", None)
+    def bitmap(self, params):
+        filename = params.string("filename", None)
         if filename is None:
-            self.fail(p.elem, "needs a 'filename'")
-        filter_type = p.string("filter_type", "bilinear", ("bilinear", "nearest"))
-        wrap_mode = p.string("wrap_mode", "repeat", ("repeat", "clamp", "mirror"))
-        image = self.load_image(p.elem, filename, p.boolean("raw", False))
+            self.fail(params.elem, "needs a 'filename'")
+        filter_type = params.string("filter_type", "bilinear", ("bilinear", "nearest"))
+        wrap_mode = params.string("wrap_mode", "repeat", ("repeat", "clamp", "mirror"))
+        image = self.load_image(params.elem, filename, params.boolean("raw", False))
         return Bitmap(image.image, filter_type, wrap_mode)
 
     def load_image(self, elem, filename, raw):
@@ -356,30 +356,30 @@ class Reader:
     def bsdf(self, elem):
         if elem in self.cache:
             return self.cache[elem]
-        p, kind = Params(self, elem), elem.get("type")
+        params, kind = Params(self, elem), elem.get("type")
         if kind == "phong":
-            bsdf = Phong(p.texture("diffuse_reflectance", 0.5), p.rgb("specular_reflectance", 1.0),
-                         p.float("exponent", 50.0, positive=True),
-                         p.rgb("reflectivity", 0.0, unit=True))
+            bsdf = Phong(params.texture("diffuse_reflectance", 0.5), params.rgb("specular_reflectance", 1.0),
+                         params.float("exponent", 50.0, positive=True),
+                         params.rgb("reflectivity", 0.0, unit=True))
         elif kind == "diffuse":
-            bsdf = Phong(p.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3), one_sided=True)
+            bsdf = Phong(params.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3), one_sided=True)
         elif kind == "conductor":
-            if p.string("material", "none") != "none" or "eta" in p.values or "k" in p.values:
+            if params.string("material", "none") != "none" or "eta" in params.values or "k" in params.values:
                 self.fail(elem, "only material='none' (a perfect mirror) is supported by the reference")
-            bsdf = Conductor(p.rgb("specular_reflectance", 1.0))
+            bsdf = Conductor(params.rgb("specular_reflectance", 1.0))
         elif kind in ("dielectric", "thindielectric"):
-            eta = self.ior(p, "int_ior", 1.5046) / self.ior(p, "ext_ior", 1.000277)
-            bsdf = Dielectric(eta, p.rgb("specular_reflectance", 1.0),
-                              p.rgb("specular_transmittance", 1.0), kind == "thindielectric")
+            eta = self.ior(params, "int_ior", 1.5046) / self.ior(params, "ext_ior", 1.000277)
+            bsdf = Dielectric(eta, params.rgb("specular_reflectance", 1.0),
+                              params.rgb("specular_transmittance", 1.0), kind == "thindielectric")
         elif kind == "passthrough":
-            inner = p.nested("bsdf")
+            inner = params.nested("bsdf")
             if len(inner) > 1 or any(i.get("type") not in ("phong", "diffuse") for i in inner):
                 self.fail(elem, "takes at most one nested bsdf, of type phong or diffuse")
             nested = self.bsdf(inner[0]) if inner else Phong(Constant(np.ones(3)), np.ones(3), 50.0,
                                                                np.zeros(3))
-            bsdf = Passthrough(p.texture("transmittance", 0.5, unit=True), nested)
+            bsdf = Passthrough(params.texture("transmittance", 0.5, unit=True), nested)
         elif kind == "twosided":  # the nested BSDF, on both sides alike
-            inner = p.nested("bsdf")
+            inner = params.nested("bsdf")
             if len(inner) != 1:
                 self.fail(elem, "needs exactly one nested bsdf")
             bsdf = self.bsdf(inner[0])
@@ -388,25 +388,25 @@ class Reader:
         else:
             self.fail(elem, "unsupported bsdf type (phong, passthrough, diffuse, conductor, "
                             "dielectric, thindielectric, twosided)")
-        p.done()
+        params.done()
         self.cache[elem] = bsdf
         return bsdf
 
-    def ior(self, p, name, default):
-        child = p.values.get(name)
+    def ior(self, params, name, default):
+        child = params.values.get(name)
         if child is not None and child.tag == "string":
-            value = IOR_BY_NAME.get(p.string(name, "").lower())
+            value = IOR_BY_NAME.get(params.string(name, "").lower())
             if value is None:
                 self.fail(child, f"parameter '{name}': unknown material (known: {', '.join(IOR_BY_NAME)})")
             return value
-        return p.float(name, default, positive=True)
+        return params.float(name, default, positive=True)
 
     def shape(self, elem):
-        p, kind = Params(self, elem), elem.get("type")
-        to_world = p.transform("to_world")
+        params, kind = Params(self, elem), elem.get("type")
+        to_world = params.transform("to_world")
         if kind == "sphere":
-            to_world = to_world @ translate(p.point("center", np.zeros(3))) @ scale(
-                p.float("radius", 1.0, positive=True))
+            to_world = to_world @ translate(params.point("center", np.zeros(3))) @ scale(
+                params.float("radius", 1.0, positive=True))
             m = to_world[:3, :3]
             r2 = float(m[:, 0] @ m[:, 0])
             if not np.allclose(m.T @ m, r2 * np.eye(3), rtol=0, atol=1e-9 * r2):
@@ -415,64 +415,64 @@ class Reader:
             self.fail(elem, "unsupported shape type (sphere, rectangle, cube)")
         if abs(np.linalg.det(to_world[:3, :3])) < 1e-300:
             self.fail(elem, "to_world is singular")
-        flip = p.boolean("flip_normals", False)
-        bsdfs = p.nested("bsdf")
+        flip = params.boolean("flip_normals", False)
+        bsdfs = params.nested("bsdf")
         if len(bsdfs) > 1:
             self.fail(elem, "has more than one bsdf")
-        if p.nested("emitter"):
+        if params.nested("emitter"):
             self.fail(elem, "area emitters are not supported (use <emitter type=\"point\">)")
         bsdf = self.bsdf(bsdfs[0]) if bsdfs else Phong(Constant(np.full(3, 0.5)), np.zeros(3), 1.0,
                                                          np.zeros(3))
-        p.done()
+        params.done()
         if kind == "cube" and uses_shape_uv(bsdf):
             self.fail(elem, "a bitmap used directly needs the shape's uv: the reference has it for "
                             "rectangle and sphere only (use planar)")
         return Shape(kind, to_world, flip, bsdf, describe(elem))
 
     def emitter(self, elem):
-        p = Params(self, elem)
+        params = Params(self, elem)
         if elem.get("type") != "point":
             self.fail(elem, "unsupported emitter type (only point)")
-        if "position" in p.values and "to_world" in p.values:
+        if "position" in params.values and "to_world" in params.values:
             self.fail(elem, "give either 'position' or 'to_world', not both")
-        position = p.transform("to_world")[:3, 3] if "to_world" in p.values else p.point("position", np.zeros(3))
-        light = PointLight(position, p.rgb("intensity", 1.0))
-        p.done()
+        position = params.transform("to_world")[:3, 3] if "to_world" in params.values else params.point("position", np.zeros(3))
+        light = PointLight(position, params.rgb("intensity", 1.0))
+        params.done()
         return light
 
     def integrator(self, elem):
-        p = Params(self, elem)
+        params = Params(self, elem)
         if elem.get("type") != "whitted":
             self.fail(elem, "the reference only renders integrator type 'whitted'")
         it = Integrator(
-            max_depth=p.integer("max_depth", 6, minimum=1, maximum=32), ambient=p.rgb("ambient", 0.2),
-            falloff=p.string("falloff", "none", ("none", "inverse_square")),
-            units=p.string("units", "brief", ("brief", "mitsuba")),
-            shadows=p.boolean("shadows", True),
-            shadow_mode=p.string("shadow_mode", "tinted", ("tinted", "opaque")),
-            background=p.rgb("background", 0.0), min_weight=p.float("min_weight", 0.0))
-        p.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
-        p.integer("emitter_samples", 1, minimum=1)  # for sampled lights, which the reference refuses
-        p.boolean("hide_emitters", False)  # point lights are never seen: the same image either way
+            max_depth=params.integer("max_depth", 6, minimum=1, maximum=32), ambient=params.rgb("ambient", 0.2),
+            falloff=params.string("falloff", "none", ("none", "inverse_square")),
+            units=params.string("units", "brief", ("brief", "mitsuba")),
+            shadows=params.boolean("shadows", True),
+            shadow_mode=params.string("shadow_mode", "tinted", ("tinted", "opaque")),
+            background=params.rgb("background", 0.0), min_weight=params.float("min_weight", 0.0))
+        params.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
+        params.integer("emitter_samples", 1, minimum=1)  # for sampled lights, which the reference refuses
+        params.boolean("hide_emitters", False)  # point lights are never seen: the same image either way
         if it.min_weight < 0:
             self.fail(elem, "parameter 'min_weight' must be >= 0")
         if it.units != "brief":
             self.fail(elem, "the reference renders the brief's units only: render units 'mitsuba' "
                             "with the mitsuba engine")
-        p.done()
+        params.done()
         return it
 
     def sensor(self, elem):
-        p = Params(self, elem)
+        params = Params(self, elem)
         if elem.get("type") != "perspective":
             self.fail(elem, "unsupported sensor type (only perspective)")
-        if "fov" in p.values and "focal_length" in p.values:
+        if "fov" in params.values and "focal_length" in params.values:
             self.fail(elem, "give either 'fov' or 'focal_length', not both")
-        if "fov" in p.values:
-            fov = p.float("fov", 0.0, positive=True)
-            fov_axis = p.string("fov_axis", "x", ("x", "y", "diagonal", "smaller", "larger"))
+        if "fov" in params.values:
+            fov = params.float("fov", 0.0, positive=True)
+            fov_axis = params.string("fov_axis", "x", ("x", "y", "diagonal", "smaller", "larger"))
         else:  # Mitsuba's default: a 50 mm lens on 36 x 24 mm film, measured along the diagonal
-            text = p.string("focal_length", "50mm")
+            text = params.string("focal_length", "50mm")
             try:
                 focal = float(text[:-2] if text.endswith("mm") else text)
             except ValueError:
@@ -481,16 +481,16 @@ class Reader:
                 self.fail(elem, "focal_length must be > 0")
             fov = math.degrees(2 * math.atan(math.hypot(36.0, 24.0) / (2 * focal)))
             fov_axis = "diagonal"
-        near, far = p.float("near_clip", 0.01, positive=True), p.float("far_clip", 1e4, positive=True)
-        to_world = p.transform("to_world")
+        near, far = params.float("near_clip", 0.01, positive=True), params.float("far_clip", 1e4, positive=True)
+        to_world = params.transform("to_world")
         if not np.allclose(to_world[:3, :3].T @ to_world[:3, :3], np.eye(3), atol=1e-4):
             self.fail(elem, "to_world must be rigid (no scale or shear), as Mitsuba requires")
-        films, samplers = p.nested("film"), p.nested("sampler")
+        films, samplers = params.nested("film"), params.nested("sampler")
         if len(films) != 1 or len(samplers) != 1:
             self.fail(elem, "needs one <film type=\"hdrfilm\"> and one <sampler type=\"stratified\">")
         width, height = self.film(films[0])
         n = self.sampler(samplers[0])
-        p.done()
+        params.done()
         aspect = width / height
         if fov_axis == "smaller":
             fov_axis = "y" if aspect > 1 else "x"
@@ -504,25 +504,25 @@ class Reader:
         return Camera(to_world, math.degrees(2 * math.atan(half)), near, far, width, height, n)
 
     def film(self, elem):
-        p = Params(self, elem)
+        params = Params(self, elem)
         if elem.get("type") != "hdrfilm":
             self.fail(elem, "unsupported film type (only hdrfilm)")
-        size = p.integer("width", 768, minimum=1), p.integer("height", 576, minimum=1)
-        p.string("pixel_format", "rgb", ("rgb", "rgba"))
-        filters = p.nested("rfilter")
+        size = params.integer("width", 768, minimum=1), params.integer("height", 576, minimum=1)
+        params.string("pixel_format", "rgb", ("rgb", "rgba"))
+        filters = params.nested("rfilter")
         if len(filters) != 1 or filters[0].get("type") != "box" or len(filters[0]):
             self.fail(elem, "needs <rfilter type=\"box\"/>: the reference cannot match other filters")
-        p.done()
+        params.done()
         return size
 
     def sampler(self, elem):
-        p = Params(self, elem)
-        if elem.get("type") != "stratified" or p.boolean("jitter", True):
+        params = Params(self, elem)
+        if elem.get("type") != "stratified" or params.boolean("jitter", True):
             self.fail(elem, "the reference needs a deterministic sampler: "
                             "<sampler type=\"stratified\"> with <boolean name=\"jitter\" value=\"false\"/>")
-        count = p.integer("sample_count", 4, minimum=1)
-        p.integer("seed", 0)  # only permutes the sample order, which equal weights ignore
-        p.done()
+        count = params.integer("sample_count", 4, minimum=1)
+        params.integer("seed", 0)  # only permutes the sample order, which equal weights ignore
+        params.done()
         return math.isqrt(count - 1) + 1  # rounded up to the next perfect square, as Mitsuba does
 
     # -- the file --
