@@ -58,6 +58,71 @@ def whitted_cli(*args, cwd=None, env: dict | None = None, timeout: float = 300,
     return result
 
 
+EVERY_PLUGIN = """
+    <emitter type="point"><point name="position" x="1" y="2" z="1"/><rgb name="intensity" value="3"/></emitter>
+    <bsdf type="phong" id="shiny"><rgb name="diffuse_reflectance" value="0.3, 0.4, 0.5"/>
+        <rgb name="specular_reflectance" value="0.4"/><float name="exponent" value="20"/>
+        <rgb name="reflectivity" value="0.2"/></bsdf>
+    <bsdf type="passthrough" id="window"><rgb name="transmittance" value="0.3, 0.6, 0.3"/>
+        {window_inside}</bsdf>
+    <bsdf type="phong" id="wall"><texture type="checker3d" name="diffuse_reflectance">
+        <string name="axes" value="xy"/><rgb name="color0" value="0.1"/><rgb name="color1" value="0.6, 0.5, 0.3"/>
+        <float name="scale" value="0.5"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>
+    <bsdf type="phong" id="floor"><texture type="planar" name="diffuse_reflectance">
+        <point name="min" x="-1" y="-5" z="0"/><point name="max" x="1" y="-3" z="0"/>
+        <string name="filename" value="{floor}"/></texture>
+        <rgb name="specular_reflectance" value="0"/></bsdf>
+    <bsdf type="phong" id="globe"><texture type="spheremap" name="diffuse_reflectance">
+        <string name="filename" value="{globe}"/></texture></bsdf>
+    <shape type="sphere"><point name="center" x="-0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
+        <ref id="shiny"/></shape>
+    <shape type="sphere"><point name="center" x="0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
+        <ref id="window"/></shape>
+    <shape type="rectangle"><transform name="to_world"><scale value="3"/><translate z="-6"/></transform>
+        <ref id="wall"/></shape>
+    <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/>
+        <translate y="-0.6" z="-4"/></transform><ref id="floor"/></shape>
+    <shape type="sphere"><point name="center" x="0" y="0.9" z="-4.5"/><float name="radius" value="0.4"/>
+        <ref id="globe"/></shape>
+"""  # a light, each BSDF and texture of ours on five shapes
+
+
+def every_plugin(floor, globe, window_inside: str = '<bsdf type="phong"><rgb name="diffuse_reflectance" '
+                                                  'value="0.2, 0.5, 0.2"/></bsdf>') -> str:
+    """The scene body of every plugin of ours: ``floor`` and ``globe`` the planar's and the
+    spheremap's images, ``window_inside`` the BSDF inside the passthrough."""
+    return EVERY_PLUGIN.format(floor=floor, globe=globe, window_inside=window_inside)
+
+
+def edited_copy(source: Path, tmp_path: Path, *edits, out: str | None = None) -> Path:
+    """A copy of the scene file ``source`` in tmp_path with (pattern, replacement, count) regex
+    edits. Each edit must match exactly ``count`` times (so that a scene edited since cannot
+    silently make the change a no-op); relative texture paths are made absolute."""
+    import re
+
+    text = re.sub(r'value="(\.\./)+textures/', f'value="{SCENES / "textures"}/', source.read_text())
+    for pattern, replacement, count in edits:
+        text, made = re.subn(pattern, replacement, text, flags=re.S)
+        assert made == count, f"{source.stem}: edit {pattern!r} matched {made} times, expected {count}"
+    path = tmp_path / (out or f"{source.stem}_changed.xml")
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture
+def variant_put_back():
+    """For tests that set the variants they need: the tests after them find the one they had (a
+    test that registers with no variant takes the active one: llvm_ad_rgb where none was set)."""
+    import mitsuba as mi
+
+    before = mi.variant() or "llvm_ad_rgb"
+    yield
+    if mi.variant() != before:
+        import whitted
+
+        whitted.register(before)
+
+
 def write_scene(folder: Path, xml: str, name: str = "scene.xml") -> Path:
     path = Path(folder) / name
     path.write_text(xml)

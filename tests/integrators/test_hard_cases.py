@@ -34,7 +34,7 @@ from whitted.images.exr import encode_exr
 from whitted.images.textures import read_texture
 from whitted.render import render_file
 
-from conftest import ROOT  # noqa: E402  (the repository root)
+from conftest import ROOT, edited_copy
 HARD = ROOT / "scenes" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
 SIZE = 33          # the scenes' own default size; their comments name pixels at 33 x 33
@@ -72,19 +72,8 @@ def image_of(path, engine: str = LLVM, **overrides) -> np.ndarray:
 
 
 def changed(tmp_path: Path, name: str, *edits, out: str | None = None) -> Path:
-    """A copy of scenes/hard/<name>.xml in tmp_path with (pattern, replacement, count) regex edits.
-
-    Each edit must match exactly ``count`` times (so a scene edited since cannot silently make the
-    change a no-op). Relative file names are made absolute so the copy still finds its textures.
-    """
-    text = (HARD / f"{name}.xml").read_text()
-    text = text.replace('value="../textures/', f'value="{ROOT / "scenes" / "textures"}/')
-    for pattern, replacement, count in edits:
-        text, made = re.subn(pattern, replacement, text, flags=re.S)
-        assert made == count, f"{name}: edit {pattern!r} matched {made} times, expected {count}"
-    path = tmp_path / (out or f"{name}_changed.xml")
-    path.write_text(text)
-    return path
+    """`edited_copy` of this folder's scene ``name``."""
+    return edited_copy(HARD / f"{name}.xml", tmp_path, *edits, out=out)
 
 
 def shape_block(comment: str) -> str:

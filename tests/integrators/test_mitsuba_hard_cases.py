@@ -25,7 +25,6 @@ seeds are fixed: a given build passes or fails the same way every time).
 from __future__ import annotations
 
 import math
-import re
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
@@ -35,7 +34,7 @@ import pytest
 from whitted.errors import WhittedError
 from whitted.render import render_file
 
-from conftest import ROOT  # noqa: E402  (the repository root)
+from conftest import ROOT, edited_copy
 HARD = ROOT / "scenes" / "mitsuba" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
 DETERMINISTIC = ("lamp_through_glass_and_mirror", "light_inside_mask", "two_hundred_lights")
@@ -114,16 +113,8 @@ def disagreement(a: tuple, b: tuple, mask=None) -> tuple[float, tuple, int]:
 
 
 def changed(tmp_path: Path, name: str, *edits, out: str | None = None) -> Path:
-    """A copy of scenes/mitsuba/hard/<name>.xml in tmp_path with (pattern, replacement, count) regex
-    edits, each matching exactly ``count`` times; texture paths made absolute."""
-    text = (HARD / f"{name}.xml").read_text()
-    text = text.replace('value="../../textures/', f'value="{ROOT / "scenes" / "textures"}/')
-    for pattern, replacement, count in edits:
-        text, made = re.subn(pattern, replacement, text, flags=re.S)
-        assert made == count, f"{name}: edit {pattern!r} matched {made} times, expected {count}"
-    path = tmp_path / (out or f"{name}_changed.xml")
-    path.write_text(text)
-    return path
+    """`edited_copy` of this folder's scene ``name``."""
+    return edited_copy(HARD / f"{name}.xml", tmp_path, *edits, out=out)
 
 
 def pixel_rays(path, size: int = SIZE, grid: int = 1):

@@ -14,50 +14,12 @@ import math
 import numpy as np
 import pytest
 
-from conftest import scene_xml, write_scene
+from conftest import every_plugin, scene_xml, write_scene
 
-SCENE = """
-    <emitter type="point"><point name="position" x="1" y="2" z="1"/><rgb name="intensity" value="3"/></emitter>
-    <bsdf type="phong" id="shiny"><rgb name="diffuse_reflectance" value="0.3, 0.4, 0.5"/>
-        <rgb name="specular_reflectance" value="0.4"/><float name="exponent" value="20"/>
-        <rgb name="reflectivity" value="0.2"/></bsdf>
-    <bsdf type="passthrough" id="window"><rgb name="transmittance" value="0.3, 0.6, 0.3"/>
-        <bsdf type="phong"><rgb name="diffuse_reflectance" value="0.2, 0.5, 0.2"/></bsdf></bsdf>
-    <bsdf type="phong" id="wall"><texture type="checker3d" name="diffuse_reflectance">
-        <string name="axes" value="xy"/><rgb name="color0" value="0.1"/><rgb name="color1" value="0.6, 0.5, 0.3"/>
-        <float name="scale" value="0.5"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>
-    <bsdf type="phong" id="floor"><texture type="planar" name="diffuse_reflectance">
-        <point name="min" x="-1" y="-5" z="0"/><point name="max" x="1" y="-3" z="0"/>
-        <string name="filename" value="{image}"/></texture>
-        <rgb name="specular_reflectance" value="0"/></bsdf>
-    <bsdf type="phong" id="globe"><texture type="spheremap" name="diffuse_reflectance">
-        <string name="filename" value="{image}"/></texture></bsdf>
-    <shape type="sphere"><point name="center" x="-0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
-        <ref id="shiny"/></shape>
-    <shape type="sphere"><point name="center" x="0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
-        <ref id="window"/></shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/><translate z="-6"/></transform>
-        <ref id="wall"/></shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/>
-        <translate y="-0.6" z="-4"/></transform><ref id="floor"/></shape>
-    <shape type="sphere"><point name="center" x="0" y="0.9" z="-4.5"/><float name="radius" value="0.4"/>
-        <ref id="globe"/></shape>
-"""
 NAN, INF = math.nan, math.inf
 
 
-@pytest.fixture(autouse=True)
-def variant_put_back():
-    """Each test here sets the variants it needs; the tests after it find the one they had (a
-    test that registers with no variant takes the active one: llvm_ad_rgb where none was set)."""
-    import mitsuba as mi
-
-    before = mi.variant() or "llvm_ad_rgb"
-    yield
-    if mi.variant() != before:
-        import whitted
-
-        whitted.register(before)
+pytestmark = pytest.mark.usefixtures("variant_put_back")  # each test sets its variants
 
 
 def nan_image(old):
@@ -110,7 +72,7 @@ def image_file(tmp_path):
 def scene(tmp_path, image_file, llvm):
     from whitted import load_file
 
-    return load_file(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=16, height=16)))
+    return load_file(write_scene(tmp_path, scene_xml(every_plugin(image_file, image_file), width=16, height=16)))
 
 
 def render(scene) -> np.ndarray:
@@ -207,7 +169,7 @@ def test_scalar_rgb_refuses_and_restores_too(tmp_path, image_file):
     from whitted.plugin.params import PluginParameterError
 
     whitted.register("scalar_rgb")
-    scene = load_file(write_scene(tmp_path, scene_xml(SCENE.format(image=image_file), width=8, height=8)))
+    scene = load_file(write_scene(tmp_path, scene_xml(every_plugin(image_file, image_file), width=8, height=8)))
     params = mi.traverse(scene)
     params["shiny.reflectivity"] = mi.Color3f(2.0)
     with pytest.raises(PluginParameterError, match="reflectivity"):
@@ -234,7 +196,7 @@ def test_in_a_spectral_variant_an_update_is_upsampled_again_as_a_fresh_load_woul
     from whitted import load_file
 
     whitted.register("llvm_ad_spectral")
-    text = scene_xml(SCENE.format(image=image_file), width=16, height=16)
+    text = scene_xml(every_plugin(image_file, image_file), width=16, height=16)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the unjittered sampler's wavelengths
         scene = load_file(write_scene(tmp_path, text))

@@ -25,18 +25,7 @@ from conftest import SCENES, write_scene
 BRIEF = SCENES / "brief.xml"
 
 
-@pytest.fixture(autouse=True)
-def variant_put_back():
-    """Each test here sets the variants it needs; the tests after it find the one they had (a
-    test that registers with no variant takes the active one: llvm_ad_rgb where none was set)."""
-    import mitsuba as mi
-
-    before = mi.variant() or "llvm_ad_rgb"
-    yield
-    if mi.variant() != before:
-        import whitted
-
-        whitted.register(before)
+pytestmark = pytest.mark.usefixtures("variant_put_back")  # each test sets its variants
 LUMINANCE = np.array([0.212671, 0.715160, 0.072169])  # mi.luminance: linear sRGB (Rec. 709) to Y
 
 

@@ -9,35 +9,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import SCENES, scene_xml, write_scene
+from conftest import SCENES, every_plugin, scene_xml, write_scene
 
-PLUGINS = scene_xml("""
-    <emitter type="point"><point name="position" x="1" y="2" z="1"/><rgb name="intensity" value="3"/></emitter>
-    <bsdf type="phong" id="shiny"><rgb name="diffuse_reflectance" value="0.3, 0.4, 0.5"/>
-        <rgb name="specular_reflectance" value="0.4"/><float name="exponent" value="20"/>
-        <rgb name="reflectivity" value="0.2"/></bsdf>
-    <bsdf type="passthrough" id="window"><rgb name="transmittance" value="0.3, 0.6, 0.3"/>
-        <bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.2"/></bsdf></bsdf>
-    <bsdf type="phong" id="wall"><texture type="checker3d" name="diffuse_reflectance">
-        <string name="axes" value="xy"/><rgb name="color0" value="0.1"/><rgb name="color1" value="0.6, 0.5, 0.3"/>
-        <float name="scale" value="0.5"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>
-    <bsdf type="phong" id="floor"><texture type="planar" name="diffuse_reflectance">
-        <point name="min" x="-1" y="-5" z="0"/><point name="max" x="1" y="-3" z="0"/>
-        <string name="filename" value="{floor}"/></texture>
-        <rgb name="specular_reflectance" value="0"/></bsdf>
-    <bsdf type="phong" id="globe"><texture type="spheremap" name="diffuse_reflectance">
-        <string name="filename" value="{globe}"/></texture></bsdf>
-    <shape type="sphere"><point name="center" x="-0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
-        <ref id="shiny"/></shape>
-    <shape type="sphere"><point name="center" x="0.7" y="0" z="-4"/><float name="radius" value="0.6"/>
-        <ref id="window"/></shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/><translate z="-6"/></transform>
-        <ref id="wall"/></shape>
-    <shape type="rectangle"><transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/>
-        <translate y="-0.6" z="-4"/></transform><ref id="floor"/></shape>
-    <shape type="sphere"><point name="center" x="0" y="0.9" z="-4.5"/><float name="radius" value="0.4"/>
-        <ref id="globe"/></shape>
-""".format(floor=SCENES / "textures" / "floor.png", globe=SCENES / "textures" / "globe.png"),
+PLUGINS = scene_xml(every_plugin(SCENES / "textures" / "floor.png", SCENES / "textures" / "globe.png",
+                                 '<bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.2"/></bsdf>'),
     width=32, height=32)
 
 EXPOSED = {  # key -> (type name, differentiable, discontinuous)
