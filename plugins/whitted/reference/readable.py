@@ -13,10 +13,13 @@ It is the reference's model, not a second one: the scene comes from `whitted.ref
 layer limit are trace.py's. Both are float64: the images agree to ~1e-11 (checked on every stage,
 tests/reference/test_readable_tracer.py). Plain Python: about a second for a stage at 24 x 24.
 It refuses (WhittedError) the one thing its recursion cannot say: a min_weight cut-off, which
-needs the weight of the whole branch, and `trace(ray, depth)` does not carry it.
+needs the weight of the whole branch, and `trace` does not carry it.
+
+The lecture's trace(ray, depth) is `trace(scene, origin, direction, depth)` here: the ray is its
+origin and direction, and the scene is passed in rather than global.
 
     from whitted.reference import readable
-    image = readable.render("scenes/stages/04_shadows.xml", {"width": "32", "height": "32"})
+    image = readable.render("stages/04_shadows", {"width": "32", "height": "32"})  # any folder
 """
 
 from __future__ import annotations
@@ -76,14 +79,14 @@ def offset(p):  # a spawned ray starts EPS * max(1, |p|) along itself, clear of 
 # ---- The camera --------------------------------------------------------------------------------
 
 def render(scene, overrides=None):
-    """The image (H, W, 3) float64 linear RGB, row 0 on top, of a `Scene` or a scene file (its
-    <default>s replaced by `overrides`). n x n rays a pixel at the centres of its n x n sub-cells:
+    """The image (H, W, 3) float64 linear RGB, row 0 on top, of a `Scene`, a scene file or a
+    shipped scene's name ("stages/04_shadows"; its <default>s replaced by `overrides`). n x n rays a pixel at the centres of its n x n sub-cells:
     spp 4 is the brief's 2 x 2, at 1/4 and 3/4 of the pixel (its "cell width / 2" means / 4)."""
     scene = scene if isinstance(scene, Scene) else read_scene(scene, overrides)
     if scene.integrator.min_weight > 0:
         raise WhittedError(f"{scene.path}: <integrator type=\"whitted\">: min_weight "
                            f"{scene.integrator.min_weight:g} is not modelled by the readable tracer "
-                           "(its trace(ray, depth) carries no branch weight); use whitted.reference")
+                           "(its trace carries no branch weight); use whitted.reference")
     camera, n = scene.camera, scene.camera.spp_side
     image = np.zeros((camera.height, camera.width, 3))
     for row in range(camera.height):

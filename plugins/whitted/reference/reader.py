@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..scene import file as scenefile
+from ..scene.shipped import resolve
 from ..errors import WhittedError
 from ..images.textures import read_texture
 from .model import (Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene,
@@ -568,8 +569,9 @@ def uses_shape_uv(bsdf) -> bool:
 
 
 def read_scene(scene, overrides: dict[str, str] | None = None) -> Scene:
-    """A Mitsuba 3 XML scene as a `Scene`: ``scene`` a file's path, or the file already parsed
-    (`whitted.scene.file.SceneFile`, its <include>s in place); raises WhittedError for anything
-    unsupported."""
-    scene_file = scene if isinstance(scene, scenefile.SceneFile) else scenefile.read(scene)
+    """A Mitsuba 3 XML scene as a `Scene`: ``scene`` a file's path or a shipped scene's name
+    ("stages/04_shadows", "brief": found from any folder, as the command finds them), or the file
+    already parsed (`whitted.scene.file.SceneFile`, its <include>s in place); raises WhittedError
+    for anything unsupported."""
+    scene_file = scene if isinstance(scene, scenefile.SceneFile) else scenefile.read(resolve(str(scene)))
     return Reader(scene_file, overrides).read()

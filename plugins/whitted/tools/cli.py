@@ -588,8 +588,14 @@ def require(*modules: str) -> None:
                            f"pip install {' '.join(missing)} (or reinstall whitted-mitsuba)")
 
 
+_shown: set[str] = set()  # the warnings this command has said (each is said once)
+
+
 def _show_warning(message, category, filename, lineno, file=None, line=None):
-    print(f"whitted: warning: {' '.join(str(message).split())}", file=sys.stderr)
+    text = f"whitted: warning: {' '.join(str(message).split())}"
+    if text not in _shown:  # a command that renders a scene twice (check) warns of it once
+        _shown.add(text)
+        print(text, file=sys.stderr)
 
 
 COMMANDS = {"render": command_render, "explain": command_explain, "stages": command_stages,
@@ -616,6 +622,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("always", RuntimeWarning)
             warnings.showwarning = _show_warning
+            _shown.clear()
             try:
                 from ..plugin.variant import speaking_to
 
