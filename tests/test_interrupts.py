@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -75,9 +76,7 @@ def assert_complete(result, out: Path, names: list[str]):
     "start+0.15",    # inside the imports of Dr.Jit and Mitsuba (once an abort at exit)
     "load",          # before Mitsuba's loader
     "load+0.01",     # inside it: our plugins' constructors run Python
-    "render",        # before the render call
-    "render+0.1",    # inside it: the kernel of a new ambient term compiling
-    "render+0.35",   # inside it: compiling or tracing
+    "render",        # before the render call (inside it: the test after this one)
     "write",         # the temporaries made, the encoders about to start
     "write+0.003",   # inside the encoders, on their threads
 ])
@@ -88,6 +87,28 @@ def test_ctrl_c_at_a_moment_of_a_render_is_exit_130_one_line_and_no_file(moment,
     scene = cold_scene(tmp_path)
     result = run("render", scene, "--size", "96x96", "--aa", "3", "-o", out / "x.exr", cwd=tmp_path,
                  moment=moment)
+    assert_interrupted(result, out, ["x.png"])
+    assert (out / "x.png").read_bytes() == b"an older png"
+
+
+RENDER_SECONDS = re.compile(r"render ([0-9.]+) s")
+
+
+@pytest.mark.parametrize("fraction", [0.15, 0.4])
+def test_ctrl_c_inside_the_render_call_is_exit_130_one_line_and_no_file(fraction, tmp_path):
+    """SIGINT at a fraction of the render call's own length, as measured here by a first cold
+    render: inside the compilation of a kernel never compiled before, or the tracing. (A fixed
+    delay does not do: the call lasts 0.25 s on one machine, 0.45 s on another, and a delay that
+    outlasts it lands after the files are in place, where Ctrl-C is rightly too late.)"""
+    args = ("--size", "96x96", "--aa", "3")
+    first = run("render", cold_scene(tmp_path, "measure.xml"), *args, "-o", tmp_path / "m.exr", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    seconds = float(RENDER_SECONDS.search(first.stdout.splitlines()[-1]).group(1))
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "x.png").write_bytes(b"an older png")
+    result = run("render", cold_scene(tmp_path), *args, "-o", out / "x.exr", cwd=tmp_path,
+                 moment=f"render+{fraction * seconds:.3f}")
     assert_interrupted(result, out, ["x.png"])
     assert (out / "x.png").read_bytes() == b"an older png"
 
