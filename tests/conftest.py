@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -48,14 +49,77 @@ def scene_xml(body: str, *, integrator: str = "", width: int = 9, height: int = 
 def whitted_cli(*args, cwd=None, env: dict | None = None, timeout: float = 300,
                 drop_env: tuple = ()) -> subprocess.CompletedProcess:
     """Run the command ``whitted ARGS`` (``python -m whitted``) as a user does, in ``cwd``, with the
-    process's environment plus ``env`` and less ``drop_env``. The result has ``.seconds`` too."""
+    process's environment plus ``env`` and less ``drop_env``.
+
+    What a test may compare does not depend on the machine's speed: ``.stderr`` holds what the
+    command said less its progress lines (a log gets one for each step of 2 s or more, so they
+    come and go with the load), which are in ``.progress``. ``.moments`` lists the named moments
+    the command reached, in order (``whitted.interrupts.moment``: start, load, render, ...), so
+    that a test can tell how far it got without timing it."""
+    from whitted.tools.progress import is_progress_line
+
     full_env = {k: v for k, v in os.environ.items() if k not in drop_env}
     full_env.update(env or {})
-    started = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=full_env,
-                            capture_output=True, text=True, timeout=timeout)
-    result.seconds = time.perf_counter() - started
+    read_end, write_end = os.pipe()
+    full_env["WHITTED_TEST_MOMENTS"] = str(write_end)
+    try:
+        result = subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=full_env,
+                                capture_output=True, text=True, timeout=timeout, pass_fds=(write_end,))
+    finally:
+        os.close(write_end)
+    with os.fdopen(read_end) as reported:
+        result.moments = reported.read().split()
+    lines = result.stderr.splitlines(keepends=True)
+    result.progress = [line.rstrip("\n") for line in lines if is_progress_line(line)]
+    result.stderr = "".join(line for line in lines if not is_progress_line(line))
     return result
+
+
+class StartedCommand:
+    """``whitted ARGS`` started in the background, as a user starts it from a shell, telling the
+    test each named moment it reaches (`whitted_cli`'s ``.moments``) as it reaches it: a test that
+    interrupts it from outside waits for a moment (``wait_for("render")``) instead of sleeping a
+    time that a loaded machine outlasts. ``finish()`` waits for the end: a CompletedProcess."""
+
+    def __init__(self, *args, cwd, timeout: float = 120):
+        read_end, write_end = os.pipe()
+        env = {k: v for k, v in os.environ.items() if k != "WHITTED_TEST_INTERRUPT"}
+        env["WHITTED_TEST_MOMENTS"] = str(write_end)
+        self.timeout = timeout
+        self.reached: list[str] = []
+        self.process = subprocess.Popen([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=env,
+                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                        pass_fds=(write_end,))
+        os.close(write_end)
+        self.reported = os.fdopen(read_end)
+
+    def next_moment(self) -> str | None:
+        """Block until the command reaches its next moment: its name (None: it ended first)."""
+        line = self.reported.readline()
+        if not line:
+            return None
+        self.reached.append(line.strip())
+        return self.reached[-1]
+
+    def wait_for(self, name: str) -> bool:
+        """Block until the command reaches moment ``name`` (True), or ends without it (False)."""
+        while name not in self.reached:
+            if self.next_moment() is None:
+                return False
+        return True
+
+    def interrupt(self, signum: int = signal.SIGINT) -> bool:
+        """Send ``signum`` if the command is still running (whether it was)."""
+        if self.process.poll() is not None:
+            return False
+        self.process.send_signal(signum)
+        return True
+
+    def finish(self) -> subprocess.CompletedProcess:
+        stdout, stderr = self.process.communicate(timeout=self.timeout)
+        self.reached += self.reported.read().split()
+        self.reported.close()
+        return subprocess.CompletedProcess(self.process.args, self.process.returncode, stdout, stderr)
 
 
 EVERY_PLUGIN = """

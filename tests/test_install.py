@@ -185,7 +185,7 @@ def test_on_a_machine_without_a_system_llvm(tmp_path):
 
 def assert_one_line(result, status: int, kind: str) -> str:
     assert result.returncode == status, (result.returncode, result.stderr)  # never an abort (-6)
-    lines = [line for line in result.stderr.splitlines() if not line.startswith("whitted: render ")]  # progress
+    lines = result.stderr.splitlines()  # whitted_cli keeps progress lines apart
     assert len(lines) == 1 and lines[0].startswith(f"whitted: {kind}: "), result.stderr
     assert "Traceback" not in result.stderr and "jitc_llvm_init" not in result.stderr
     return lines[0]

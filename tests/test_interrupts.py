@@ -6,18 +6,20 @@ command ends as it would have (exit 0, its files, its lines). Either way the exi
 which happened, and nothing crashes.
 
 The moments are reached two ways. WHITTED_TEST_INTERRUPT=MOMENT[+SECONDS] makes the command send
-itself a SIGINT at a named moment (start, load, render, write, commit), or that many seconds
-later from a timer thread, to land inside what follows (the imports of Mitsuba, its loader, the
-compilation of a kernel never compiled before, an encoder). And, as a user does it, SIGINT from
-outside at delays spread over a whole run, as many times as it took the old crash to show
-(segfaults in about 4 of 14 such runs).
+itself a SIGINT at a named moment (start, load, render, integrator, write, commit), or that many
+seconds later from a timer thread, to land inside what follows (the imports of Mitsuba, its
+loader, the compilation of a kernel never compiled before, an encoder): each delay is small
+against the shortest that stretch has lasted on any machine measured, and a loaded machine only
+makes the stretch longer. And, as a user does it, SIGINT from outside after the moments the
+command reports as it reaches them (`conftest.StartedCommand`), as many times as it took the old
+crash to show (segfaults in about 4 of 14 such runs). No test waits a fixed time for a command to
+get somewhere.
 """
 
 from __future__ import annotations
 
 import os
 import random
-import re
 import signal
 import subprocess
 import sys
@@ -26,7 +28,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SCENES, whitted_cli
+from conftest import SCENES, StartedCommand, whitted_cli
 
 BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
 
@@ -91,24 +93,17 @@ def test_ctrl_c_at_a_moment_of_a_render_is_exit_130_one_line_and_no_file(moment,
     assert (out / "x.png").read_bytes() == b"an older png"
 
 
-RENDER_SECONDS = re.compile(r"render ([0-9.]+) s")
-
-
-@pytest.mark.parametrize("fraction", [0.15, 0.4])
-def test_ctrl_c_inside_the_render_call_is_exit_130_one_line_and_no_file(fraction, tmp_path):
-    """SIGINT at a fraction of the render call's own length, as measured here by a first cold
-    render: inside the compilation of a kernel never compiled before, or the tracing. (A fixed
-    delay does not do: the call lasts 0.25 s on one machine, 0.45 s on another, and a delay that
-    outlasts it lands after the files are in place, where Ctrl-C is rightly too late.)"""
-    args = ("--size", "96x96", "--aa", "3")
-    first = run("render", cold_scene(tmp_path, "measure.xml"), *args, "-o", tmp_path / "m.exr", cwd=tmp_path)
-    assert first.returncode == 0, first.stderr
-    seconds = float(RENDER_SECONDS.search(first.stdout.splitlines()[-1]).group(1))
+@pytest.mark.parametrize("moment", ["integrator", "integrator+0.05"])
+def test_ctrl_c_inside_the_render_call_is_exit_130_one_line_and_no_file(moment, tmp_path):
+    """SIGINT inside Mitsuba's render call: as the whitted integrator's render begins there
+    (Python code under Mitsuba's binding, which swaps the SIGINT handler), and a moment later,
+    in the tracing or the compilation of a kernel never compiled before (0.25 s or more on any
+    machine measured, longer on a loaded one: the delay lands inside it however busy it is)."""
     out = tmp_path / "out"
     out.mkdir()
     (out / "x.png").write_bytes(b"an older png")
-    result = run("render", cold_scene(tmp_path), *args, "-o", out / "x.exr", cwd=tmp_path,
-                 moment=f"render+{fraction * seconds:.3f}")
+    result = run("render", cold_scene(tmp_path), "--size", "96x96", "--aa", "3", "-o", out / "x.exr",
+                 cwd=tmp_path, moment=moment)
     assert_interrupted(result, out, ["x.png"])
     assert (out / "x.png").read_bytes() == b"an older png"
 
@@ -143,37 +138,40 @@ def test_ctrl_c_while_writing_after_a_render_is_exit_130_and_no_file(repeat, tmp
 
 
 def test_ctrl_c_at_any_moment_from_outside_never_crashes_and_is_all_or_nothing(tmp_path):
-    """The issue's loop: SIGINT from outside at 16 delays spread over a whole render (start-up,
+    """The issue's loop: SIGINT from outside at 16 points spread over a whole render (start-up,
     loading, compiling, rendering, writing, exiting), one thread so that the render is long.
-    Each ends interrupted (130, one line, no file) or complete (0, both files, no stderr)."""
-    scene = cold_scene(tmp_path)  # compiled once, by the run that measures the length of a run
+    Each point is a moment the command reports (start, load, render, integrator, write, commit)
+    and a delay after it, measured on a first run: on a loaded machine a point may move into
+    the next stretch, never before its moment, and the first is at "start" itself. Each run
+    ends interrupted (130, one line, no file) or complete (0, both files, no stderr)."""
+    scene = cold_scene(tmp_path)  # compiled once, by the run that measures the stretches
+    args = ("render", scene, "--size", "128x128", "--aa", "6", "-t", "1")
+    first = StartedCommand(*args, "-o", tmp_path / "t.exr", cwd=tmp_path)
+    assert first.wait_for("start")
     started = time.perf_counter()
-    first = run("render", scene, "--size", "128x128", "--aa", "6", "-t", "1", "-o", tmp_path / "t.exr",
-                cwd=tmp_path)
-    assert first.returncode == 0, first.stderr
+    stretches = [("start", 0.0)]  # (moment, seconds from "start" to it)
+    while (name := first.next_moment()) is not None:
+        stretches.append((name, time.perf_counter() - started))
+    assert first.finish().returncode == 0
     length = time.perf_counter() - started
+    assert [name for name, _ in stretches] == ["start", "load", "render", "integrator", "write", "commit"]
     outcomes = []
     for k in range(16):
-        # from 0.25 s: Python's own start-up (site, .pth files, before whitted's first line) is
-        # Python's, and takes 0.04 s here, over 0.1 s on a loaded machine
-        delay = 0.25 + (length + 0.1) * k / 15
+        point = (length + 0.1) * k / 15  # the last lands in the exit, or after it
+        name, at = [(name, at) for name, at in stretches if at <= point][-1]
         out = tmp_path / f"run{k}"
         out.mkdir()
-        process = subprocess.Popen([sys.executable, "-m", "whitted", "render", str(scene), "--size",
-                                    "128x128", "--aa", "6", "-t", "1", "-o", str(out / "x.exr")],
-                                   cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                   env={k: v for k, v in os.environ.items() if k != "WHITTED_TEST_INTERRUPT"})
-        time.sleep(delay)
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-        stdout, stderr = process.communicate(timeout=120)
-        result = subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+        command = StartedCommand(*args, "-o", out / "x.exr", cwd=tmp_path)
+        if command.wait_for(name):
+            time.sleep(point - at)
+            command.interrupt()
+        result = command.finish()
         if result.returncode == 130:
             assert_interrupted(result, out, [])
         else:
             assert_complete(result, out, ["x.exr", "x.png"])
-        outcomes.append(result.returncode)
-    assert 130 in outcomes, outcomes  # the delays reached into the run, not only past its end
+        outcomes.append((name, result.returncode))
+    assert ("start", 130) in outcomes, outcomes  # interrupted at its first moment, however busy the machine
 
 
 def test_ctrl_c_in_stages_leaves_no_stage_image_no_sheet_and_no_folder(tmp_path):

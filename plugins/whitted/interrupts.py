@@ -119,17 +119,28 @@ _moments_met: set[str] = set()
 
 
 def moment(name: str) -> None:
-    """A named moment of a command ("start", "load", "render", "write", "commit"), where the tests
-    of Ctrl-C interrupt it: with WHITTED_TEST_INTERRUPT=NAME (or NAME+SECONDS) the process sends
-    itself a SIGINT when it first reaches NAME (or SECONDS later, from a timer thread, to land
-    inside what follows: Mitsuba's loader, a kernel's compilation, an encoder)."""
-    spec = os.environ.get("WHITTED_TEST_INTERRUPT")
-    if not spec or name in _moments_met:
-        return
-    target, _, delay = spec.partition("+")
-    if target != name:
+    """A named moment of a command, where the tests of Ctrl-C interrupt it: "start" (main's first
+    line), "load" (before Mitsuba's loader), "render" (before the render call), "integrator" (the
+    whitted integrator's render, inside Mitsuba's render call), "write" (the temporaries made,
+    the encoders about to start), "commit" (the files about to go into place).
+
+    With WHITTED_TEST_INTERRUPT=NAME (or NAME+SECONDS) the process sends itself a SIGINT when it
+    first reaches NAME (or SECONDS later, from a timer thread, to land inside what follows:
+    Mitsuba's loader, a kernel's compilation, an encoder). With WHITTED_TEST_MOMENTS=FD it writes
+    each moment's name, on a line, to that inherited file descriptor when it first reaches it,
+    so that a test interrupting from outside can wait for a moment rather than guess its time."""
+    if name in _moments_met:
         return
     _moments_met.add(name)
+    report = os.environ.get("WHITTED_TEST_MOMENTS")
+    if report:
+        try:
+            os.write(int(report), f"{name}\n".encode())
+        except (OSError, ValueError):
+            pass  # the test has stopped listening: the command goes on as it would have
+    target, _, delay = os.environ.get("WHITTED_TEST_INTERRUPT", "").partition("+")
+    if target != name:
+        return
     if delay:
         timer = threading.Timer(float(delay), os.kill, (os.getpid(), signal.SIGINT))
         timer.daemon = True

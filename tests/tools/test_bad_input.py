@@ -8,15 +8,12 @@ folder (no temporary, no partial file).
 from __future__ import annotations
 
 import os
-import signal
 import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
 
-from conftest import SCENES, whitted_cli
+from conftest import SCENES, StartedCommand, whitted_cli
 
 BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
 STAGE = (SCENES / "stages" / "04_shadows.xml").read_text()
@@ -172,14 +169,17 @@ OPTION_CASES = [
 
 
 
-def assert_clean_error(result, words):
+def assert_clean_error(result, words, before: str | None = "render"):
+    """Exit 2 and one line naming ``words``, found before the command reached the moment
+    ``before`` (None: wherever it was found, such as a disk that fills while writing)."""
     assert result.returncode == 2, (result.returncode, result.stderr)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, f"expected one line on stderr, got: {result.stderr!r}"
     assert lines[0].startswith("whitted: error: ") and "Traceback" not in result.stderr
     for word in words:
         assert word in lines[0], f"{word!r} missing from: {lines[0]}"
-    assert result.seconds < 20
+    if before is not None:
+        assert before not in result.moments, f"refused only after {result.moments[-1]}: {lines[0]}"
 
 
 def prepared_folder(tmp_path: Path) -> dict[str, bytes]:
@@ -265,15 +265,13 @@ def test_scene_without_a_light_renders_ambient_only_and_says_so(tmp_path):
 
 def test_ctrl_c_during_a_render_exits_130_and_leaves_no_file(tmp_path):
     out = tmp_path / "big.exr"
-    process = subprocess.Popen([sys.executable, "-m", "whitted", "render", str(SCENES / "brief.xml"), "-o",
-                                str(out), "--size", "1600x1600", "--spp", "64", "--variant", "scalar_rgb"],
-                               cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # past start-up and loading, into the (slow, scalar) render
-    assert process.poll() is None, process.communicate()
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=60)
-    assert process.returncode == 130, stderr
-    assert "interrupted" in stderr and "Traceback" not in stderr
+    command = StartedCommand("render", SCENES / "brief.xml", "-o", out, "--size", "1600x1600", "--spp", "64",
+                             "--variant", "scalar_rgb", cwd=tmp_path, timeout=60)
+    assert command.wait_for("integrator"), command.finish()  # inside the (slow, scalar) render call
+    assert command.interrupt()
+    result = command.finish()
+    assert result.returncode == 130, result.stderr
+    assert "interrupted" in result.stderr and "Traceback" not in result.stderr
     assert not list(tmp_path.iterdir())
 
 
@@ -312,7 +310,7 @@ def test_a_full_disk_is_one_line_and_leaves_no_file(tmp_path):
     env = {"PYTHONPATH": f"{tmp_path / 'site'}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "--size", "16x16",
                               "-o", str(tmp_path / "keep.exr"), cwd=tmp_path, env=env)
-    assert_clean_error(result, ["keep.exr", "cannot write the output", "No space left on device"])
+    assert_clean_error(result, ["keep.exr", "cannot write the output", "No space left on device"], before="commit")
     assert "/." not in result.stderr  # no temporary's name
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
 
@@ -328,7 +326,7 @@ def test_a_really_full_disk_is_one_line_and_leaves_no_file(tmp_path):
     try:
         result = whitted_cli("render", str(SCENES / "brief.xml"), "--size", "256x256",
                                   "-o", str(disk / "x.exr"), cwd=tmp_path)
-        assert_clean_error(result, ["x.exr", "No space left on device"])
+        assert_clean_error(result, ["x.exr", "No space left on device"], before="commit")
         assert not list(disk.iterdir())
     finally:
         subprocess.run(["umount", str(disk)], capture_output=True)

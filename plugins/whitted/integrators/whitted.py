@@ -181,6 +181,7 @@ from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, dispatch_to_bsdf,
                               shadow_filter_of)
 from .effects import DELTA_LIGHT, effects_of, everything
 from .recording import floats
+from ..interrupts import moment
 from ..raykinds import RAY_KINDS, RayKind
 
 MAX_DEPTH = 32  # surface interactions along a branch
@@ -467,6 +468,8 @@ def define():
             if not self._rendering:
                 self.prepare(scene)
             python_sigint_handler_back()
+            if self._rendering:
+                moment("integrator")  # inside Mitsuba's render call (where the tests interrupt it)
             self._rendering += 1
             try:
                 return super().render(scene, sensor, seed, spp, develop, evaluate)

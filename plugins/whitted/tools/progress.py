@@ -8,8 +8,14 @@ that a quick command says nothing but its result); a terminal gets tqdm's bar.
 
 from __future__ import annotations
 
+import re
 import sys
 import time
+
+# The line a log gets for a step (``Progress.step``): whether it comes depends on how long the
+# step took, so a reader of the log (a test) sets such lines apart by this pattern
+LINE = "whitted: {task} {done}/{total} ({seconds:.1f} s): {label}"
+LINE_PATTERN = re.compile(r"whitted: [a-z]+ \d+/\d+ \(\d+\.\d s\): ")
 
 
 class Progress:
@@ -43,8 +49,8 @@ class Progress:
         elif self.enabled:
             now = time.perf_counter()
             if now - self.last >= self.min_seconds:
-                print(f"whitted: {self.task} {self.done}/{self.total} ({now - self.start:.1f} s): {label}",
-                      file=self.stream, flush=True)
+                print(LINE.format(task=self.task, done=self.done, total=self.total,
+                                  seconds=now - self.start, label=label), file=self.stream, flush=True)
             self.last = now
 
     def write(self, text: str) -> None:
@@ -65,6 +71,11 @@ class Progress:
     def __exit__(self, *exc_info):
         self.close()
         return False
+
+
+def is_progress_line(line: str) -> bool:
+    """Whether ``line`` is one that ``Progress.step`` writes to a log."""
+    return LINE_PATTERN.match(line) is not None
 
 
 def _is_terminal(stream) -> bool:
