@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..layers import LAYERS
 from .atomic import write_whole
 from .colour import linear_to_srgb
 
-EFFECTS = ("emitted", "ambient", "direct", "reflection", "refraction", "passthrough")
 TITLES = {"emitted": "emitted (emitters, background)", "ambient": "ambient (first hit)",
           "direct": "direct (first hit's lights)", "reflection": "reflection (first branch)",
           "refraction": "refraction (first branch)", "passthrough": "pass-through (first branch)"}
@@ -26,10 +26,10 @@ TITLES = {"emitted": "emitted (emitters, background)", "ambient": "ambient (firs
 
 def layers_of(image: np.ndarray, channels) -> dict[str, np.ndarray]:
     """{effect: (H, W, 3) linear} of the layers among ``channels`` (R, G, B: a mono render's Y
-    repeated), in the order of EFFECTS."""
+    repeated), in the order of LAYERS."""
     names = list(channels)
     out = {}
-    for effect in EFFECTS:
+    for effect in LAYERS:
         picked = [f"{effect}.{c}" for c in "RGB"] if f"{effect}.R" in names else [f"{effect}.Y"] * 3
         if all(name in names for name in picked):
             out[effect] = np.stack([image[..., names.index(name)] for name in picked], axis=-1)

@@ -182,6 +182,7 @@ from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, dispatch_to_bsdf,
 from .effects import DELTA_LIGHT, effects_of, everything
 from .recording import floats
 from ..interrupts import moment
+from ..layers import LAYERS
 from ..raykinds import RAY_KINDS, RayKind
 
 MAX_DEPTH = 32  # surface interactions along a branch
@@ -193,8 +194,7 @@ OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ra
 VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
 FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
 
-# The layers of the image split by effect (parameter ``layers``), in their order in the AOVs
-LAYERS = ("emitted", "ambient", "direct", "reflection", "refraction", "passthrough")
+# The layers of the image split by effect (parameter ``layers``), indices into LAYERS
 EMITTED, AMBIENT, DIRECT, REFLECTION, REFRACTION, PASSTHROUGH_LAYER = range(len(LAYERS))
 LAYER_OF_BRANCH = {RayKind.REFLECTED: REFLECTION, RayKind.REFRACTED: REFRACTION,
                    RayKind.PASSTHROUGH: PASSTHROUGH_LAYER}
