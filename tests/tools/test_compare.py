@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from whitted.tools.cli import command_compare as run
+from whitted.tools.cli.compare import run
 from whitted.tools.cli import parser
 from whitted.tools.compare import METRICS, compare_files, compare_images
 from whitted.errors import WhittedError

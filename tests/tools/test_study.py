@@ -26,29 +26,30 @@ def loaded(path=BRIEF, **overrides):
 
 @pytest.fixture(scope="module")
 def small_study(tmp_path_factory):
-    from whitted.tools import study
+    from whitted.tools.study.sweep import run_study
 
     out = tmp_path_factory.mktemp("study")
-    report = study.run_study(SCENES / "stages" / "08_refraction.xml", size="24x24", out=out, repeat=1,
-                             variant="llvm_ad_rgb", check=True, check_side=16, physical_spp=16)
+    report = run_study(SCENES / "stages" / "08_refraction.xml", size="24x24", out=out, repeat=1,
+                       variant="llvm_ad_rgb", check=True, check_side=16, physical_spp=16)
     return out, report
 
 
 def test_study_writes_every_file_with_every_column(small_study):
-    from whitted.tools import study
+    from whitted.tools.study.plan import SWEEPS
+    from whitted.tools.study.runs import METRICS
 
     out, report = small_study
     for name in ("study.json", "study.csv", "study.md", "study.png"):
         assert (out / name).stat().st_size > 0, name
     rows = json.loads((out / "study.json").read_text())["runs"]
-    expected = sum(len(values) for values in study.SWEEPS.values()) + 1  # + the physical model's row
+    expected = sum(len(values) for values in SWEEPS.values()) + 1  # + the physical model's row
     assert len(rows) == expected
     required = ("knob", "value", "time_s", "compile_s", "rays", "flip", "de2000_mean", "de2000_p99", "rmse")
     for row in rows:
         assert all(key in row for key in required), row
         assert row["time_s"] > 0 and row["rays"] > 0
         if row["knob"] != "size":
-            assert all(row[key] is not None and np.isfinite(row[key]) for key in study.METRICS), row
+            assert all(row[key] is not None and np.isfinite(row[key]) for key in METRICS), row
     with (out / "study.csv").open() as stream:
         table = list(csv.DictReader(stream))
     assert len(table) == expected and set(required) <= set(table[0])
@@ -77,7 +78,7 @@ def test_study_refuses_a_size_of_another_shape(tmp_path):
 
 
 def test_pareto_front_keeps_only_unbeaten_runs():
-    from whitted.tools.study import pareto
+    from whitted.tools.study.report import pareto
 
     rows = [{"time_s": 1, "flip": 0.5}, {"time_s": 2, "flip": 0.6}, {"time_s": 3, "flip": 0.1},
             {"time_s": 0.5, "flip": 0.9}, {"time_s": 4, "flip": None}]
@@ -85,7 +86,7 @@ def test_pareto_front_keeps_only_unbeaten_runs():
 
 
 def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study):
-    from whitted.tools import study
+    from whitted.tools.study.report import pareto
 
     _, report = small_study
     physical = [row for row in report["runs"] if row["knob"] == "physical"]
@@ -93,7 +94,7 @@ def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study)
     row = physical[0]
     assert row["value"] == 16 and row["rays"] == 24 * 24 * 16
     assert 0 < row["flip"] < 1 and row["de2000_mean"] > 0  # the models differ, measurably
-    assert row not in study.pareto(report["runs"])
+    assert row not in pareto(report["runs"])
 
 
 def test_kernel_history_is_off_after_a_render_that_fails(llvm, monkeypatch):
@@ -132,9 +133,9 @@ def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, mon
 
 
 def test_study_of_a_scene_without_a_light_leaves_out_the_physical_row(tmp_path):
-    from whitted.tools import study
+    from whitted.tools.study.sweep import run_study
 
-    report = study.run_study(SCENES / "stages" / "01_flat.xml", size="8x8", out=tmp_path, repeat=1,
-                             variant="llvm_ad_rgb", check=False, show_progress=False)
+    report = run_study(SCENES / "stages" / "01_flat.xml", size="8x8", out=tmp_path, repeat=1,
+                       variant="llvm_ad_rgb", check=False, show_progress=False)
     assert (tmp_path / "study.json").is_file()
     assert not [row for row in report["runs"] if row["knob"] == "physical"]

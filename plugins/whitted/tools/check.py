@@ -76,7 +76,7 @@ leaves the scene's colours: the scene in dark grey where they agree (ΔE2000 at 
 colours where they differ, from purple (1) through orange (5, the limit) to pale yellow (10 or
 more).
 
-Exit status (`whitted.tools.cli.command_check`): 0 pass, 1 fail, 2 bad input (a missing or
+Exit status (`whitted.tools.cli.check`): 0 pass, 1 fail, 2 bad input (a missing or
 unreadable image, a JPEG, an unknown stage, a scene that does not load: one line).
 """
 
@@ -89,10 +89,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import WhittedError
-
-DE_LIMIT = 5.0        # CIEDE2000 over which a pixel is off
-SHARE_LIMIT = 0.0005  # share of the pixels that may be off (0.05 %), and never fewer than 1 pixel
-MEAN_LIMIT = 0.4      # mean CIEDE2000 to the scene's colours, over all pixels
+from .check_limits import DE_LIMIT, MEAN_LIMIT, SHARE_LIMIT
 FINE = 3              # rays a pixel side of a one-ray scene's fine render (odd: one at the centre)
 REACH = 2             # fine rays either side of a pixel's centre ray in its colour range (2/3 pixel)
 NEIGHBOURS = 1        # pixels either side in a supersampled scene's colour range (3 x 3)
