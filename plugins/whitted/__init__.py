@@ -32,7 +32,7 @@ from .errors import WhittedError  # noqa: E402  (no Mitsuba: the one exception t
 
 def register(variant: str | None = None) -> str:
     """Register all plugins for ``variant`` (or the active / automatically chosen one); returns it."""
-    from .plugin.registry import register_all
+    from .registry import register_all
 
     return register_all(variant)
 

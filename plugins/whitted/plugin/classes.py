@@ -1,8 +1,9 @@
 """Our plugin classes, per variant: "is it ours?" asked by type, never by a method's name.
 
 Plugin classes derive from the active variant's base classes (mi.BSDF, mi.Texture, ...), so each
-variant has its own; `whitted.plugin.registry` defines and records them here when it registers
-them. Every layer asks here, none imports the registry: the registry imports every plugin.
+variant has its own; `whitted.registry` defines and records them here when it registers them.
+Every layer asks here, none imports the registry: the registry, at the package's top, imports
+every plugin.
 """
 
 from __future__ import annotations

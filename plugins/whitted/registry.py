@@ -1,4 +1,4 @@
-"""Registering our plugins with Mitsuba, once per variant.
+"""Registering our plugins with Mitsuba, once per variant (`whitted.register`).
 
 Plugin classes derive from the active variant's base classes (mi.BSDF, mi.Texture, ...), so each
 plugin module exposes ``define()``, called after the variant is set; the classes are recorded per
@@ -11,11 +11,11 @@ import warnings
 
 import mitsuba as mi
 
-from ..bsdfs import passthrough, phong
-from ..integrators import whitted
-from ..textures import checker3d, planar, spheremap
-from . import classes
-from .variant import activate
+from .bsdfs import passthrough, phong
+from .integrators import whitted
+from .plugin import classes
+from .plugin.variant import activate
+from .textures import checker3d, planar, spheremap
 
 PLUGINS = (  # (XML name, kind, module): BSDFs nested by others come first
     ("planar", "texture", planar),
