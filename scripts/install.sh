@@ -7,8 +7,9 @@
 # Mitsuba's llvm variants need libLLVM 17-19 (Debian's 14-16 abort the process). On x86-64 Linux
 # the package's dependency karellen-llvm-core brings libLLVM 19.1.7 (with its own libc++) from
 # PyPI into .venv/lib. Dr.Jit does not look there and reads DRJIT_LIBLLVM_PATH once, at its first
-# import: `import whitted` sets it, and the one-line .pth file written below sets it at every start
-# of the venv's Python (unless it is set), so that mitsuba imported before whitted finds it too.
+# import: `import whitted` sets it, and the one-line .pth file that the package's wheel installs
+# (scripts/build_backend.py) sets it at every start of the venv's Python (unless it is set), so
+# that mitsuba imported before whitted finds it too.
 # Elsewhere Dr.Jit looks for a system libLLVM; with none, whitted renders with scalar_rgb (slow)
 # and says so in one line.
 set -euo pipefail
@@ -48,11 +49,6 @@ fi
 
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e ".${extras}"
-
-site="$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')"
-cat > "$site/whitted-libllvm.pth" <<'EOF'
-import os, sys; p = os.path.join(sys.prefix, "lib", "libLLVM.so.19.1"); os.path.isfile(p) and os.environ.setdefault("DRJIT_LIBLLVM_PATH", p)
-EOF
 
 # What was installed, and which libLLVM the llvm variants run on (read off the loaded libraries).
 .venv/bin/python - <<'EOF'

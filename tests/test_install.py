@@ -4,8 +4,9 @@
   this environment has its libLLVM, found beside the interpreter or through the wheel's record.
 - `import whitted` points Dr.Jit at it (DRJIT_LIBLLVM_PATH unset, no .pth file): the loaded
   library, read off /proc/self/maps, is the packaged one, and llvm_ad_rgb renders with it.
-- The .pth file that scripts/install.sh writes into its .venv does the same for every interpreter
-  of the venv, mitsuba imported first included.
+- The .pth file that the package's wheel installs (scripts/build_backend.py) does the same for
+  every interpreter of the venv, mitsuba imported first included (tests/test_packaging.py: in an
+  environment where pip installed the wheel itself).
 - Mitsuba imported before whitted, without that file, is as documented (whitted.libllvm): Dr.Jit
   searched the system by itself, and where that found no libLLVM 17-19 the llvm variants are
   refused in one line that says to import whitted first, or to set DRJIT_LIBLLVM_PATH.
@@ -30,12 +31,11 @@ import shutil
 import subprocess
 import sys
 import sysconfig
-import tomllib
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, SCENES, whitted_cli
+from conftest import ROOT, SCENES, pyproject, whitted_cli
 
 from whitted import libllvm
 
@@ -48,7 +48,7 @@ SYSTEM_LIBRARIES = "/usr/lib/x86_64-linux-gnu"  # where Dr.Jit's own search look
 # Run in a fresh interpreter: which libLLVM Dr.Jit loaded, and whether llvm_ad_rgb renders with it.
 PROBE = r"""
 import json, os, sys
-if sys.argv[1] == "no .pth":  # as in an environment without install.sh's .pth file
+if sys.argv[1] == "no .pth":  # as in an environment without the wheel's .pth file
     os.environ.pop("DRJIT_LIBLLVM_PATH", None)
 first = sys.argv[2]
 if first == "mitsuba":
@@ -95,7 +95,7 @@ def packaged() -> str:
 def test_pyproject_asks_for_the_llvm_wheel_on_x86_64_linux_only():
     from packaging.requirements import Requirement
 
-    dependencies = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    dependencies = pyproject()["project"]["dependencies"]
     (wheel,) = [Requirement(d) for d in dependencies if d.startswith(libllvm.WHEEL)]
     assert str(wheel.specifier) == "==19.1.7"  # 23.x: Dr.Jit's LLVM initialisation fails
     for system, machine, wanted in [("linux", "x86_64", True), ("linux", "aarch64", False),
@@ -124,7 +124,7 @@ def test_import_whitted_points_drjit_at_the_packaged_libllvm_without_the_variabl
 
 
 @needs_the_wheel
-@pytest.mark.skipif(not PTH.is_file(), reason="this environment was not made by scripts/install.sh")
+@pytest.mark.skipif(not PTH.is_file(), reason="this environment has not the wheel's .pth (pip install it)")
 def test_in_install_sh_venv_mitsuba_imported_first_gets_the_packaged_libllvm_too():
     seen = probe("with .pth", "mitsuba")
     assert seen["how"] == "packaged" and seen["loaded"] == [packaged()] and "rendered" in seen

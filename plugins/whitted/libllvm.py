@@ -7,8 +7,8 @@ and it reads DRJIT_LIBLLVM_PATH once, when drjit is first imported. So `import w
 `point_drjit_at_it`, which sets the variable to that file before anything imports drjit:
 
 - unless it is set already: the user's choice wins (so does the same setting made by the .pth
-  file that scripts/install.sh writes into its .venv, which every interpreter of that venv runs
-  at start, before any import, so there the order of imports does not matter);
+  file that the package's wheel installs into site-packages, which every interpreter of that
+  environment runs at start, before any import, so there the order of imports does not matter);
 - unless drjit is imported already ("too late"): mitsuba or drjit imported before whitted, in an
   environment without that .pth file. Dr.Jit then searched the system by itself (libLLVM.so on
   the loader's path, then /usr/lib/<arch>/libLLVM*.so.*): a libLLVM 17-19 found there serves the
@@ -34,7 +34,7 @@ LIBRARY = "libLLVM.so.19.1"  # the wheel's file (its other names are symlinks it
 VARIABLE = "DRJIT_LIBLLVM_PATH"
 
 #: How Dr.Jit's libLLVM was chosen: "packaged" (the variable names the wheel's file: whitted, or
-#: install.sh's .pth file, set it), "user" (set to another file before whitted was imported),
+#: the wheel's .pth file, set it), "user" (set to another file before whitted was imported),
 #: "too late" (drjit was imported before whitted, the variable unset), "none" (no packaged
 #: libLLVM here: Dr.Jit searches the system), "not yet" (before `point_drjit_at_it`).
 how = "not yet"
