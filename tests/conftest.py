@@ -13,6 +13,16 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def pyproject() -> dict:
+    """pyproject.toml, read (tomllib is Python 3.11's; on 3.10 the test extras bring tomli)."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:
+        import tomli as tomllib
+
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())
 SCENES = ROOT / "scenes"
 FAILURES = ROOT / "out" / "test-failures"
 

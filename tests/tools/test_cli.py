@@ -8,13 +8,12 @@ import io
 import os
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, scene_xml, whitted_cli, write_scene
+from conftest import ROOT, SCENES, pyproject, scene_xml, whitted_cli, write_scene
 
 STAGE = SCENES / "stages" / "04_shadows.xml"
 
@@ -174,7 +173,7 @@ def test_every_package_the_commands_import_is_a_run_time_dependency():
     """What a command needs at run time is in [project] dependencies, not in an extra."""
     from importlib.metadata import packages_distributions
 
-    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    project = pyproject()["project"]
     declared = {requirement.split(">")[0].split("=")[0].split("<")[0].strip().lower()
                 for requirement in project["dependencies"]}
     distributions = packages_distributions()
