@@ -17,7 +17,6 @@ Nothing is asserted here: tests/test_corners.py and tests/test_accuracy.py test 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from pathlib import Path
@@ -25,8 +24,11 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-SCENES = [ROOT / "scenes" / "brief.xml", ROOT / "scenes" / "stages" / "09_checker.xml",
-          ROOT / "scenes" / "stages" / "12_antialiasing.xml"]
+SCENES = [
+    ROOT / "scenes" / "brief.xml",
+    ROOT / "scenes" / "stages" / "09_checker.xml",
+    ROOT / "scenes" / "stages" / "12_antialiasing.xml",
+]
 UNIFORM = [2, 3, 4, 6]
 THRESHOLDS = {  # a subset of the study's sweeps: the thresholds that matter at this size
     "adaptive": [0.1, 0.03, 0.01],
@@ -43,8 +45,11 @@ def plan(width: int, height: int, max_depth: int):
     from whitted.tools.study.plan import Setting, settings_of
 
     base = Setting(1, max_depth, 0.0, width, height)
-    chosen = [(knob, value, setting) for knob, value, setting in settings_of(base)
-              if knob in THRESHOLDS and value in THRESHOLDS[knob]]
+    chosen = [
+        (knob, value, setting)
+        for knob, value, setting in settings_of(base)
+        if knob in THRESHOLDS and value in THRESHOLDS[knob]
+    ]
     uniform = [("aa", n, Setting(n, max_depth, 0.0, width, height)) for n in UNIFORM]
     return uniform + chosen
 
@@ -64,14 +69,12 @@ def benchmark(scene_path: Path, width: int, height: int, repeat: int) -> None:
     max_depth = renderer.integrator.max_depth
     start = time.perf_counter()
     truth = renderer.render(Setting(TRUTH["n"], TRUTH["max_depth"], 0.0, width, height))[0]
-    print(f"\n## {scene_path.name} at {width}x{height} (truth: {time.perf_counter() - start:.0f} s)\n",
-          flush=True)
+    print(f"\n## {scene_path.name} at {width}x{height} (truth: {time.perf_counter() - start:.0f} s)\n", flush=True)
     runs = []
     for knob, value, setting in plan(width, height, max_depth):
         run, _ = renderer.timed(knob, value, setting, repeat, truth)
         runs.append(run)
-        print(f"  {knob} {value:g}: {run.time_s:.3f} s, FLIP {run.metrics['flip']:.4f}", file=sys.stderr,
-              flush=True)
+        print(f"  {knob} {value:g}: {run.time_s:.3f} s, FLIP {run.metrics['flip']:.4f}", file=sys.stderr, flush=True)
     rows = [run.row() for run in runs]
     uniform4 = next(r for r in rows if r["knob"] == "aa" and r["value"] == 4)
     front = {(r["knob"], r["value"]) for r in pareto(rows)}
@@ -81,14 +84,17 @@ def benchmark(scene_path: Path, width: int, height: int, repeat: int) -> None:
         mark = " *" if (row["knob"], row["value"]) in front else ""
         name = "uniform" if row["knob"] == "aa" else row["knob"]
         value = f"{row['value']:g}x{row['value']:g}" if row["knob"] == "aa" else f"{row['value']:g}"
-        print(f"| {name} | {value}{mark} | {row['time_s']:.3f} | {100 * row['time_s'] / uniform4['time_s']:.0f} % | "
-              f"{row['rays_camera'] / 1e6:.2f} M | {row['flip']:.4f} |")
+        print(
+            f"| {name} | {value}{mark} | {row['time_s']:.3f} | {100 * row['time_s'] / uniform4['time_s']:.0f} % | "
+            f"{row['rays_camera'] / 1e6:.2f} M | {row['flip']:.4f} |"
+        )
     print("\n\\* on the Pareto front of FLIP against time (all methods together).\n")
     print("Each method's own Pareto front (time s, camera rays, FLIP):\n")
     for knob in ["aa", *THRESHOLDS]:
         series = pareto([r for r in rows if r["knob"] == knob])
-        points = "; ".join(f"{r['value']:g}: {r['time_s']:.2f} s, {r['rays_camera'] / 1e6:.1f} M, {r['flip']:.4f}"
-                           for r in series)
+        points = "; ".join(
+            f"{r['value']:g}: {r['time_s']:.2f} s, {r['rays_camera'] / 1e6:.1f} M, {r['flip']:.4f}" for r in series
+        )
         print(f"- {'uniform' if knob == 'aa' else knob}: {points}")
     print("\nAgainst uniform 4x4:\n")
     for line in verdict_lines(rows):
@@ -96,9 +102,11 @@ def benchmark(scene_path: Path, width: int, height: int, repeat: int) -> None:
     reached = [v for v in against_uniform(rows) if v["run"] is not None]
     if reached:
         best = min(reached, key=lambda v: v["run"]["time_s"])["run"]
-        print(f"\nCost of a ray, pass by pass (kernel execution time): uniform 4x4: "
-              f"{per_ray_ns(uniform4['passes'])}; {best['knob']} T = {best['value']:g}: "
-              f"{per_ray_ns(best['passes'])}.")
+        print(
+            f"\nCost of a ray, pass by pass (kernel execution time): uniform 4x4: "
+            f"{per_ray_ns(uniform4['passes'])}; {best['knob']} T = {best['value']:g}: "
+            f"{per_ray_ns(best['passes'])}."
+        )
         refined_pass_cost(scene, renderer, best, width, height)
 
 
@@ -117,8 +125,10 @@ def refined_pass_cost(scene, renderer, best: dict, width: int, height: int) -> N
     render_pixels(rays, rx, ry, 4)  # compile
     with kernel_history() as history:
         render_pixels(rays, rx, ry, 4)
-    print(f"Uniform 4x4 on the {len(rx)} pixels the neighbour test refines at T = {threshold:g}: "
-          f"{per_ray_ns(tracing_passes(history.kernels))}.")
+    print(
+        f"Uniform 4x4 on the {len(rx)} pixels the neighbour test refines at T = {threshold:g}: "
+        f"{per_ray_ns(tracing_passes(history.kernels))}."
+    )
 
 
 def main() -> int:
@@ -131,8 +141,7 @@ def main() -> int:
 
     variant = whitted.register()
     width, height = (int(v) for v in args.size.split("x"))
-    print(f"# Adaptive supersampling against uniform 4x4 ({variant}, {args.size}, warm medians of "
-          f"{args.repeat})")
+    print(f"# Adaptive supersampling against uniform 4x4 ({variant}, {args.size}, warm medians of {args.repeat})")
     for scene in args.scenes:
         benchmark(scene, width, height, args.repeat)
     return 0

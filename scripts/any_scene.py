@@ -47,9 +47,9 @@ def figure(panels: list, path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from whitted.images.colour import linear_to_srgb
+
+    import matplotlib.pyplot as plt
 
     (ours, our_title), (theirs, their_title) = panels
     difference = (theirs - ours) @ np.array([0.2126, 0.7152, 0.0722])  # luminance (linear)
@@ -60,8 +60,9 @@ def figure(panels: list, path: Path) -> None:
         axis.set_title(title, fontsize=10)
         axis.axis("off")
     shown = axes[2].imshow(difference, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
-    axes[2].set_title(f"path − whitted (luminance, linear)\nmean {difference.mean():.4f}: "
-                      f"what Whitted leaves out", fontsize=10)
+    axes[2].set_title(
+        f"path − whitted (luminance, linear)\nmean {difference.mean():.4f}: what Whitted leaves out", fontsize=10
+    )
     axes[2].axis("off")
     fig.colorbar(shown, ax=axes[2], fraction=0.046, pad=0.03)
     fig.tight_layout()
@@ -73,8 +74,9 @@ def direct_figures() -> list[dict]:
     """Per scene: whitted at depth 1 against direct with emitter sampling only (see the manual)."""
     import mitsuba as mi
 
-    whitted = mi.load_dict({"type": "whitted", "units": "mitsuba", "max_depth": 1,
-                            "shadow_mode": "opaque", "emitter_samples": 4})
+    whitted = mi.load_dict(
+        {"type": "whitted", "units": "mitsuba", "max_depth": 1, "shadow_mode": "opaque", "emitter_samples": 4}
+    )
     direct = mi.load_dict({"type": "direct", "emitter_samples": 1, "bsdf_samples": 0})
     box = mi.cornell_box()
     box["sensor"]["film"]["width"] = box["sensor"]["film"]["height"] = 32
@@ -92,9 +94,18 @@ def direct_figures() -> list[dict]:
         ours, theirs = means["whitted"], means["direct"]
         difference = ours.mean() - theirs.mean()
         error = float(np.sqrt(ours.var(ddof=1) / SEEDS + theirs.var(ddof=1) / SEEDS))
-        rows.append(dict(scene=name, whitted=ours.mean(), direct=theirs.mean(), difference=difference,
-                         error=error, z=difference / error, whitted_s=means["whitted_s"],
-                         direct_s=means["direct_s"]))
+        rows.append(
+            dict(
+                scene=name,
+                whitted=ours.mean(),
+                direct=theirs.mean(),
+                difference=difference,
+                error=error,
+                z=difference / error,
+                whitted_s=means["whitted_s"],
+                direct_s=means["direct_s"],
+            )
+        )
     return rows
 
 
@@ -108,9 +119,9 @@ def main() -> int:
     parser.add_argument("--no-direct", action="store_true", help="skip the comparison with direct")
     args = parser.parse_args()
 
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     whitted.register("llvm_ad_rgb")
     width, height = (int(part) for part in args.size.lower().split("x"))
@@ -121,30 +132,40 @@ def main() -> int:
     our_image, our_s = render(scene, ours, args.spp)
     their_image, their_s = render(scene, path, args.path_spp)
 
-    print(f"{Path(args.scene).name} at {width}x{height}, llvm_ad_rgb, "
-          f"times with kernel compilation\n")
+    print(f"{Path(args.scene).name} at {width}x{height}, llvm_ad_rgb, times with kernel compilation\n")
     print("| integrator | max_depth | spp | time (s) | mean radiance |")
     print("|---|---|---|---|---|")
     print(f"| whitted (units mitsuba) | {depth} | {args.spp} | {our_s:.2f} | {our_image.mean():.4f} |")
     print(f"| path | {depth + 1} | {args.path_spp} | {their_s:.2f} | {their_image.mean():.4f} |")
-    print(f"\npath - whitted: mean {(their_image - our_image).mean():.4f} "
-          f"({(their_image - our_image).mean() / their_image.mean():.1%} of path's)")
+    print(
+        f"\npath - whitted: mean {(their_image - our_image).mean():.4f} "
+        f"({(their_image - our_image).mean() / their_image.mean():.1%} of path's)"
+    )
 
     out = Path(args.figure)
     out.parent.mkdir(parents=True, exist_ok=True)
-    figure([(our_image, f"whitted (units mitsuba), depth {depth}\n{args.spp} spp, {our_s:.2f} s"),
-            (their_image, f"path, depth {depth + 1}\n{args.path_spp} spp, {their_s:.1f} s")], out)
+    figure(
+        [
+            (our_image, f"whitted (units mitsuba), depth {depth}\n{args.spp} spp, {our_s:.2f} s"),
+            (their_image, f"path, depth {depth + 1}\n{args.path_spp} spp, {their_s:.1f} s"),
+        ],
+        out,
+    )
     print(f"wrote {out}")
 
     if not args.no_direct:
-        print(f"\nwhitted at max_depth 1 against direct (emitter sampling only), {SEEDS} renders "
-              f"of each at 16 spp, image means:\n")
+        print(
+            f"\nwhitted at max_depth 1 against direct (emitter sampling only), {SEEDS} renders "
+            f"of each at 16 spp, image means:\n"
+        )
         print("| scene | whitted | direct | difference | standard error | z | time (s) whitted / direct |")
         print("|---|---|---|---|---|---|---|")
         for row in direct_figures():
-            print(f"| {row['scene']} | {row['whitted']:.5f} | {row['direct']:.5f} | "
-                  f"{row['difference']:+.2e} | {row['error']:.2e} | {row['z']:+.2f} | "
-                  f"{row['whitted_s']:.2f} / {row['direct_s']:.2f} |")
+            print(
+                f"| {row['scene']} | {row['whitted']:.5f} | {row['direct']:.5f} | "
+                f"{row['difference']:+.2e} | {row['error']:.2e} | {row['z']:+.2f} | "
+                f"{row['whitted_s']:.2f} / {row['direct_s']:.2f} |"
+            )
     return 0
 
 

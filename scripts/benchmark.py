@@ -22,28 +22,41 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 STAGES = sorted((ROOT / "scenes" / "stages").glob("*.xml"))
-LINE = re.compile(r"compile (?P<compile>[\d.]+) s, render (?P<render>[\d.]+) s; rays: (?P<rays>.*) "
-                  r"\((?P<speed>[\d.]+) Mrays/s\)")
+LINE = re.compile(
+    r"compile (?P<compile>[\d.]+) s, render (?P<render>[\d.]+) s; rays: (?P<rays>.*) "
+    r"\((?P<speed>[\d.]+) Mrays/s\)"
+)
 
 
 def whitted(args: list[str], home: str, out: Path) -> dict:
     """Run ``whitted render`` in a fresh process; its wall time and statistics."""
     env = {**os.environ, "HOME": home}
     start = time.perf_counter()
-    result = subprocess.run([sys.executable, "-m", "whitted", "render", *args, "-o", str(out)],
-                            capture_output=True, text=True, env=env, cwd=ROOT)
+    result = subprocess.run(
+        [sys.executable, "-m", "whitted", "render", *args, "-o", str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+    )
     wall = time.perf_counter() - start
     if result.returncode != 0:
         raise SystemExit(f"benchmark: {' '.join(args)} failed: {result.stderr.strip()}")
     match = LINE.search(result.stdout)
-    rays = dict((kind.strip().rsplit(" ", 1)[0], int(kind.strip().rsplit(" ", 1)[1]))
-                for kind in match["rays"].split(","))
-    return {"wall": wall, "compile": float(match["compile"]), "render": float(match["render"]),
-            "speed": float(match["speed"]), "rays": rays}
+    rays = dict(
+        (kind.strip().rsplit(" ", 1)[0], int(kind.strip().rsplit(" ", 1)[1])) for kind in match["rays"].split(",")
+    )
+    return {
+        "wall": wall,
+        "compile": float(match["compile"]),
+        "render": float(match["render"]),
+        "speed": float(match["speed"]),
+        "rays": rays,
+    }
 
 
 def stages(size: str) -> None:
-    print(f"| stage | cold: process s | compile s | render s | warm: process s | render s | Mrays/s |")
+    print("| stage | cold: process s | compile s | render s | warm: process s | render s | Mrays/s |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as folder:
         for scene in STAGES + [ROOT / "scenes" / "brief.xml"]:
@@ -51,15 +64,19 @@ def stages(size: str) -> None:
             out = Path(folder) / f"{scene.stem}.exr"
             cold = whitted([str(scene), "--size", size], home, out)
             warm = whitted([str(scene), "--size", size], home, out)
-            print(f"| {scene.stem} | {cold['wall']:.2f} | {cold['compile']:.2f} | {cold['render']:.2f} | "
-                  f"{warm['wall']:.2f} | {warm['render']:.2f} | {warm['speed']:.1f} |")
+            print(
+                f"| {scene.stem} | {cold['wall']:.2f} | {cold['compile']:.2f} | {cold['render']:.2f} | "
+                f"{warm['wall']:.2f} | {warm['render']:.2f} | {warm['speed']:.1f} |"
+            )
 
 
 def engines(size: str) -> None:
     from whitted.tools.compare import compare_files
 
-    print("| scene | mitsuba s (process) | reference s (process) | FLIP | ΔE2000 mean | p99 | "
-          "mean abs | max abs | px > 0.01 |")
+    print(
+        "| scene | mitsuba s (process) | reference s (process) | FLIP | ΔE2000 mean | p99 | "
+        "mean abs | max abs | px > 0.01 |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     scenes = STAGES + [ROOT / "scenes" / "brief.xml", ROOT / "scenes" / "brief_original.xml"]
     with tempfile.TemporaryDirectory() as folder:
@@ -70,9 +87,11 @@ def engines(size: str) -> None:
             m = whitted([str(scene), "--size", size], home, mine)
             r = whitted([str(scene), "--size", size, "--engine", "reference"], home, ref)
             metrics = compare_files(ref, mine)
-            print(f"| {scene.stem} | {m['wall']:.2f} | {r['wall']:.2f} | {metrics['flip_mean']:.2g} | "
-                  f"{metrics['de2000_mean']:.2g} | {metrics['de2000_p99']:.2g} | {metrics['mean_abs']:.2g} | "
-                  f"{metrics['max_abs']:.2g} | {100 * metrics['frac_over_0_01']:.2f} % |")
+            print(
+                f"| {scene.stem} | {m['wall']:.2f} | {r['wall']:.2f} | {metrics['flip_mean']:.2g} | "
+                f"{metrics['de2000_mean']:.2g} | {metrics['de2000_p99']:.2g} | {metrics['mean_abs']:.2g} | "
+                f"{metrics['max_abs']:.2g} | {100 * metrics['frac_over_0_01']:.2f} % |"
+            )
 
 
 def brief(size: str, aa: int) -> None:
@@ -83,8 +102,10 @@ def brief(size: str, aa: int) -> None:
         for label in ("cold", "warm", "warm"):
             run = whitted(args, home, out)
             rays = ", ".join(f"{kind} {count}" for kind, count in run["rays"].items())
-            print(f"{label}: process {run['wall']:.2f} s, compile {run['compile']:.2f} s, render "
-                  f"{run['render']:.2f} s; {rays} ({run['speed']:.1f} Mrays/s)")
+            print(
+                f"{label}: process {run['wall']:.2f} s, compile {run['compile']:.2f} s, render "
+                f"{run['render']:.2f} s; {rays} ({run['speed']:.1f} Mrays/s)"
+            )
 
 
 def main() -> None:

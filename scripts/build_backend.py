@@ -23,8 +23,10 @@ from setuptools import build_meta
 from setuptools.build_meta import *  # noqa: F403  (every hook not named here is setuptools')
 
 PTH_NAME = "whitted-libllvm.pth"
-PTH_LINE = ('import os, sys; p = os.path.join(sys.prefix, "lib", "libLLVM.so.19.1"); '
-            'os.path.isfile(p) and os.environ.setdefault("DRJIT_LIBLLVM_PATH", p)\n')
+PTH_LINE = (
+    'import os, sys; p = os.path.join(sys.prefix, "lib", "libLLVM.so.19.1"); '
+    'os.path.isfile(p) and os.environ.setdefault("DRJIT_LIBLLVM_PATH", p)\n'
+)
 
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):

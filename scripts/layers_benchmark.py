@@ -35,11 +35,11 @@ def main() -> None:
     parser.add_argument("--variant", default="llvm_ad_rgb")
     args = parser.parse_args()
 
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
     from whitted.scene.shipped import resolve
+
+    import mitsuba as mi
 
     whitted.register(args.variant)
     print(f"{args.size}x{args.size}, {args.variant}, median of {args.repeat} warm renders")

@@ -48,9 +48,19 @@ def main() -> int:
     per_process = max(1, args.loads // args.processes)
     failures = loads = 0
     for k in range(args.processes):
-        result = subprocess.run([sys.executable, "-c", WORKER, str(args.seed + k), str(per_process),
-                                 "0" if args.serial else "1", str(ROOT)],
-                                capture_output=True, text=True)
+        result = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                WORKER,
+                str(args.seed + k),
+                str(per_process),
+                "0" if args.serial else "1",
+                str(ROOT),
+            ],
+            capture_output=True,
+            text=True,
+        )
         for line in result.stdout.splitlines():
             if line.startswith("FAIL"):
                 print(line)

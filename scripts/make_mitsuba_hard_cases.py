@@ -34,7 +34,8 @@ def two_hundred_lights() -> str:
     emitters = "\n".join(
         f'    <emitter type="point"><point name="position" x="{p[0]:.6f}" y="{p[1]:.6f}" z="{p[2]:.6f}"/>'
         f'<rgb name="intensity" value="{c[0]:.6f}, {c[1]:.6f}, {c[2]:.6f}"/></emitter>'
-        for p, c in lights())
+        for p, c in lights()
+    )
     return f"""<?xml version="1.0" encoding="utf-8"?>
 <!-- whitted-mitsuba hard case: {LIGHTS} point lights (written by scripts/make_mitsuba_hard_cases.py:
      a golden-angle spiral above the floor, each light 1/{LIGHTS} of the total intensity). Every

@@ -40,11 +40,13 @@ STAGES = [
 
 # What a learner turns, as -D NAME=VALUE: (name, the value the stage has, from which stage on).
 LEARNER = [
-    ("light_x", "15", 2), ("light_y", "20", 2), ("light_z", "-20", 2),  # the point light's position
-    ("light_intensity", "1", 2),           # its intensity I (one number, or "r, g, b")
-    ("exponent", "50", 3),                 # the Phong exponent of every highlight
-    ("reflectivity", "0.8", 7),            # the mirror sphere's reflectivity
-    ("ior", "1.5", 8),                     # the glass sphere's index of refraction
+    ("light_x", "15", 2),
+    ("light_y", "20", 2),
+    ("light_z", "-20", 2),  # the point light's position
+    ("light_intensity", "1", 2),  # its intensity I (one number, or "r, g, b")
+    ("exponent", "50", 3),  # the Phong exponent of every highlight
+    ("reflectivity", "0.8", 7),  # the mirror sphere's reflectivity
+    ("ior", "1.5", 8),  # the glass sphere's index of refraction
     ("transmittance", "0.3, 0.7, 0.3", 10),  # what the pass-through sphere lets through
 ]
 
@@ -59,12 +61,10 @@ def learner_defaults(k: int) -> str:
     if not names:
         return ""
     lines = "".join(f'    <default name="{name}" value="{value}"/>\n' for name, value in names)
-    return ("    <!-- What a learner turns, with -D NAME=VALUE (docs/course.md) -->\n"
-            + lines)
+    return "    <!-- What a learner turns, with -D NAME=VALUE (docs/course.md) -->\n" + lines
 
 
-def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, shadows: bool,
-           k: int) -> str:
+def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, shadows: bool, k: int) -> str:
     return f"""<?xml version="1.0" encoding="utf-8"?>
 <!-- {title}
      {comment} -->
@@ -77,7 +77,7 @@ def header(title: str, comment: str, spp: int, shadow_mode: str, ambient: str, s
     <integrator type="whitted">
         <integer name="max_depth" value="$max_depth"/>
         <rgb name="ambient" value="{ambient}"/>
-        <boolean name="shadows" value="{'true' if shadows else 'false'}"/>
+        <boolean name="shadows" value="{"true" if shadows else "false"}"/>
         <string name="shadow_mode" value="{shadow_mode}"/>
     </integrator>
 
@@ -140,10 +140,8 @@ def rectangle(transform: str, material: str, id_: str, indent: str = "    ") -> 
 """
 
 
-FLOOR_TRANSFORM = ('<scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> '
-                   '<translate x="0" y="-15" z="-105"/>')
-WALL_TRANSFORM = ('<scale x="70" y="12.5" z="1"/> <rotate y="1" angle="90"/> '
-                  '<translate x="-25" y="-2.5" z="-130"/>')
+FLOOR_TRANSFORM = '<scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>'
+WALL_TRANSFORM = '<scale x="70" y="12.5" z="1"/> <rotate y="1" angle="90"/> <translate x="-25" y="-2.5" z="-130"/>'
 
 # The cube: the six faces of [-1, 1]^3, each a rectangle turned outward, then scaled by 4,
 # turned 30 degrees about y and moved to (13, -11, -95): it stands on the floor. Each face's id
@@ -167,9 +165,12 @@ CUBE_OVERLAP = '<scale x="1.00001" y="1.00001"/>'
 def cube() -> str:
     faces = "".join(
         f"    <!-- cube face {label} -->\n" + rectangle(f"{CUBE_OVERLAP} {face} {CUBE_PLACE}", "orange", id_)
-        for label, id_, face in CUBE_FACES)
-    return ("\n    <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray "
-            "slips between two -->\n" + faces)
+        for label, id_, face in CUBE_FACES
+    )
+    return (
+        "\n    <!-- The orange cube: six rectangles, each reaching 1e-5 past the edges so that no ray "
+        "slips between two -->\n" + faces
+    )
 
 
 def stage_scene(k: int, shadow_mode: str | None = None) -> str:
@@ -179,8 +180,15 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
     specular = "1" if k >= 3 else "0"
     mode = shadow_mode or ("tinted" if k >= 13 else "opaque")
     comment = f"Stage {k} of {len(STAGES)}: {title}."
-    xml = header(f"whitted-mitsuba: {name}", comment, spp=4 if k >= 12 else 1, shadow_mode=mode,
-                 ambient="0.2" if lit else "1", shadows=k >= 4, k=k)
+    xml = header(
+        f"whitted-mitsuba: {name}",
+        comment,
+        spp=4 if k >= 12 else 1,
+        shadow_mode=mode,
+        ambient="0.2" if lit else "1",
+        shadows=k >= 4,
+        k=k,
+    )
     if lit:
         xml += LIGHT
 
@@ -202,8 +210,14 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
         xml += phong("floor", "0.6, 0.6, 0.6", "0")
     exponent = "$exponent" if k >= 3 else "50"  # (the floor has no highlight: its 50 is no knob)
     if k >= 7:
-        xml += phong("big", "0.15, 0.15, 0.15", specular, """
-        <rgb name="reflectivity" value="$reflectivity"/>""", exponent)
+        xml += phong(
+            "big",
+            "0.15, 0.15, 0.15",
+            specular,
+            """
+        <rgb name="reflectivity" value="$reflectivity"/>""",
+            exponent,
+        )
     else:
         xml += phong("big", "0.1, 0.2, 0.9", specular, exponent=exponent)
     xml += phong("red", "0.9, 0.1, 0.1", specular, exponent=exponent)
@@ -263,7 +277,8 @@ def stage_scene(k: int, shadow_mode: str | None = None) -> str:
         xml += sphere("The glass sphere", (3, -10, -60), 5, "glass", "glass_sphere")
     if k >= 9:
         xml += "\n    <!-- The side wall, x = -25, with the procedural pattern -->\n" + rectangle(
-            WALL_TRANSFORM, "pattern", "side_wall")
+            WALL_TRANSFORM, "pattern", "side_wall"
+        )
     if k >= 10:
         xml += sphere("The transparent sphere", (11, -8, -72), 4.5, "clear_green", "clear_sphere")
     if k >= 11:
@@ -276,9 +291,10 @@ def main() -> None:
     stages.mkdir(parents=True, exist_ok=True)
     outputs = {stages / f"{name}.xml": stage_scene(k) for k, (name, _) in enumerate(STAGES, 1)}
     last = len(STAGES)
-    for name, mode, note in (("brief", "tinted", "the whole brief, with tinted shadows"),
-                             ("brief_original", "opaque",
-                              "the whole brief with opaque shadows, as the student had it")):
+    for name, mode, note in (
+        ("brief", "tinted", "the whole brief, with tinted shadows"),
+        ("brief_original", "opaque", "the whole brief with opaque shadows, as the student had it"),
+    ):
         xml = stage_scene(last, shadow_mode=mode).replace("../textures/", "textures/")
         xml = xml.replace(f"whitted-mitsuba: {STAGES[-1][0]}", f"whitted-mitsuba: {name}.xml: {note}")
         outputs[ROOT / f"{name}.xml"] = xml

@@ -13,10 +13,10 @@ Run it again after changing it: `python scripts/make_textures.py`.
 
 from pathlib import Path
 
-import numpy as np
-
 from whitted.images.exr import encode_exr
 from whitted.images.png import write_png
+
+import numpy as np
 
 TEXTURES = Path(__file__).resolve().parent.parent / "scenes" / "textures"
 
@@ -39,8 +39,8 @@ def globe(size: int = 256) -> np.ndarray:
     continents = (np.sin(9 * u + 2 * np.sin(5 * v)) * np.cos(7 * v + 1.5 * np.sin(4 * u))) > 0.25
     rgb[:] = ocean
     rgb[continents] = land
-    rgb[v < 0.12] = [0.95, 0.95, 0.95]   # white north cap at the top of the image
-    rgb[v > 0.9] = [0.55, 0.35, 0.2]     # brown south band
+    rgb[v < 0.12] = [0.95, 0.95, 0.95]  # white north cap at the top of the image
+    rgb[v > 0.9] = [0.55, 0.35, 0.2]  # brown south band
     grid = (np.minimum((u * 8) % 1, 1 - (u * 8) % 1) < 0.03) | (np.minimum((v * 8) % 1, 1 - (v * 8) % 1) < 0.03)
     rgb[grid] = [0.9, 0.8, 0.1]
     return rgb
@@ -55,13 +55,16 @@ def sky(sun_elevation_deg: float, width: int = 256, height: int = 128) -> np.nda
     azimuth = u * 2 * np.pi
     up = np.clip(np.sin(elevation), 0, 1)[..., None]
     horizon_glow = np.exp(-np.abs(elevation) * 6)[..., None]
-    rgb = np.where(elevation[..., None] > 0,
-                   (1 - up) * np.array([0.9, 0.95, 1.0]) + up * np.array([0.25, 0.45, 0.9]),
-                   np.array([0.25, 0.2, 0.15]))
+    rgb = np.where(
+        elevation[..., None] > 0,
+        (1 - up) * np.array([0.9, 0.95, 1.0]) + up * np.array([0.25, 0.45, 0.9]),
+        np.array([0.25, 0.2, 0.15]),
+    )
     rgb = rgb + 0.6 * horizon_glow
     sun = np.radians(sun_elevation_deg), np.pi * 0.75  # elevation, azimuth
-    direction = np.stack([np.cos(elevation) * np.cos(azimuth), np.sin(elevation),
-                          np.cos(elevation) * np.sin(azimuth)], axis=-1)
+    direction = np.stack(
+        [np.cos(elevation) * np.cos(azimuth), np.sin(elevation), np.cos(elevation) * np.sin(azimuth)], axis=-1
+    )
     towards_sun = np.array([np.cos(sun[0]) * np.cos(sun[1]), np.sin(sun[0]), np.cos(sun[0]) * np.sin(sun[1])])
     rgb[direction @ towards_sun > np.cos(np.radians(3.0))] = [2000.0, 1900.0, 1700.0]
     return rgb.astype(np.float32)

@@ -30,7 +30,6 @@ import argparse
 import json
 import os
 import re
-import resource
 import subprocess
 import sys
 import tempfile
@@ -39,10 +38,24 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 BRIEF = ROOT / "scenes" / "brief.xml"
-STAGES = {name: ROOT / "scenes" / "stages" / f"{name}.xml" for name in
-          ("01_flat", "02_diffuse", "03_specular", "04_shadows", "05_cube", "06_floor_texture",
-           "07_mirror_sphere", "08_refraction", "09_checker", "10_transparent", "11_sphere_texture",
-           "12_antialiasing", "13_tinted_shadows")}
+STAGES = {
+    name: ROOT / "scenes" / "stages" / f"{name}.xml"
+    for name in (
+        "01_flat",
+        "02_diffuse",
+        "03_specular",
+        "04_shadows",
+        "05_cube",
+        "06_floor_texture",
+        "07_mirror_sphere",
+        "08_refraction",
+        "09_checker",
+        "10_transparent",
+        "11_sphere_texture",
+        "12_antialiasing",
+        "13_tinted_shadows",
+    )
+}
 LINE = re.compile(r"compile (?P<compile>[\d.]+) s, render (?P<render>[\d.]+) s")
 
 # A child process's own measures: run in a fresh interpreter, print one JSON line.
@@ -127,8 +140,7 @@ print(json.dumps(out))
 
 
 def measure(task: dict) -> dict:
-    result = subprocess.run([sys.executable, "-c", MEASURE, json.dumps(task)], capture_output=True,
-                            text=True)
+    result = subprocess.run([sys.executable, "-c", MEASURE, json.dumps(task)], capture_output=True, text=True)
     if result.returncode != 0:
         raise SystemExit(f"performance: {task} failed: {result.stderr.strip()[-2000:]}")
     return json.loads(result.stdout.strip().splitlines()[-1])
@@ -142,13 +154,18 @@ def integrator_against_bare(size: int) -> None:
     print(f"\n## 1. The integrator against its rays' bare cost ({size}x{size})\n")
     print("| scene | spp | rays | render kernel s | bare ray_intersect s | ratio |")
     print("|---|---|---|---|---|---|")
-    for name, path, spp in (("brief", BRIEF, 4), ("04_shadows", STAGES["04_shadows"], 4),
-                            ("07_mirror_sphere", STAGES["07_mirror_sphere"], 4),
-                            ("10_transparent", STAGES["10_transparent"], 4)):
-        result = measure({"scene": str(path), "overrides": {"width": size, "height": size}, "spp": spp,
-                          "bare": True})
-        print(f"| {name} | {spp} | {rays_of(result) / 1e6:.1f} M | {result['kernel']:.3f} | "
-              f"{result['bare']:.3f} | {result['kernel'] / result['bare']:.2f} |", flush=True)
+    for name, path, spp in (
+        ("brief", BRIEF, 4),
+        ("04_shadows", STAGES["04_shadows"], 4),
+        ("07_mirror_sphere", STAGES["07_mirror_sphere"], 4),
+        ("10_transparent", STAGES["10_transparent"], 4),
+    ):
+        result = measure({"scene": str(path), "overrides": {"width": size, "height": size}, "spp": spp, "bare": True})
+        print(
+            f"| {name} | {spp} | {rays_of(result) / 1e6:.1f} M | {result['kernel']:.3f} | "
+            f"{result['bare']:.3f} | {result['kernel'] / result['bare']:.2f} |",
+            flush=True,
+        )
 
 
 # The CLI's render command, step by step with a clock (a fresh interpreter, as the CLI is).
@@ -182,8 +199,19 @@ def outside_the_kernel(size: int) -> None:
     print(f"\n## 2. Time outside the kernel: whitted render brief.xml --size {size}x{size} --aa 2\n")
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "brief.exr"
-        args = [sys.executable, "-m", "whitted", "render", str(BRIEF), "--size", f"{size}x{size}",
-                "--aa", "2", "-o", str(out)]
+        args = [
+            sys.executable,
+            "-m",
+            "whitted",
+            "render",
+            str(BRIEF),
+            "--size",
+            f"{size}x{size}",
+            "--aa",
+            "2",
+            "-o",
+            str(out),
+        ]
         subprocess.run(args, capture_output=True, text=True)  # the kernel cache, warm
         walls = []
         for _ in range(3):
@@ -195,20 +223,28 @@ def outside_the_kernel(size: int) -> None:
         wall, outside = sorted(walls)[1]
         steps = []
         for _ in range(3):
-            result = subprocess.run([sys.executable, "-c", PHASES, str(BRIEF), f"{size}x{size}",
-                                     str(Path(folder) / "again.exr")], capture_output=True, text=True)
+            result = subprocess.run(
+                [sys.executable, "-c", PHASES, str(BRIEF), f"{size}x{size}", str(Path(folder) / "again.exr")],
+                capture_output=True,
+                text=True,
+            )
             if result.returncode != 0:
                 raise SystemExit(f"performance: part 2 failed: {result.stderr.strip()[-2000:]}")
             steps.append(json.loads(result.stdout.strip().splitlines()[-1]))
     step = {key: float(sorted(run[key] for run in steps)[1]) for key in steps[0]}
-    print("| process wall s | render (compile included) s | outside s | of which: start, import "
-          "Mitsuba, set variant s | import + register whitted (loads libLLVM) s | load s | develop s | "
-          "write EXR + PNG (develop included) s | rest: arguments, statistics, exit s |")
+    print(
+        "| process wall s | render (compile included) s | outside s | of which: start, import "
+        "Mitsuba, set variant s | import + register whitted (loads libLLVM) s | load s | develop s | "
+        "write EXR + PNG (develop included) s | rest: arguments, statistics, exit s |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     rest = outside - step["mitsuba"] - step["ours"] - step["load"] - step["save"]
-    print(f"| {wall:.2f} | {wall - outside:.2f} | {outside:.2f} | {step['mitsuba']:.2f} | "
-          f"{step['ours']:.2f} | {step['load']:.2f} | {step['develop']:.3f} | {step['save']:.2f} | "
-          f"{rest:.2f} |", flush=True)
+    print(
+        f"| {wall:.2f} | {wall - outside:.2f} | {outside:.2f} | {step['mitsuba']:.2f} | "
+        f"{step['ours']:.2f} | {step['load']:.2f} | {step['develop']:.3f} | {step['save']:.2f} | "
+        f"{rest:.2f} |",
+        flush=True,
+    )
 
 
 def at_scale(sizes: list[int]) -> None:
@@ -217,12 +253,28 @@ def at_scale(sizes: list[int]) -> None:
     print("|---|---|---|---|---|---|")
     for size in sizes:
         with tempfile.TemporaryDirectory() as folder:
-            code = ("import resource, subprocess, sys, time; t = time.perf_counter(); "
-                    "r = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
-                    "print(time.perf_counter() - t); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); "
-                    "print(r.stdout); print(r.stderr, file=sys.stderr)")
-            args = [sys.executable, "-c", code, sys.executable, "-m", "whitted", "render", str(BRIEF),
-                    "--size", f"{size}x{size}", "--aa", "4", "-o", str(Path(folder) / "big.exr")]
+            code = (
+                "import resource, subprocess, sys, time; t = time.perf_counter(); "
+                "r = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
+                "print(time.perf_counter() - t); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); "
+                "print(r.stdout); print(r.stderr, file=sys.stderr)"
+            )
+            args = [
+                sys.executable,
+                "-c",
+                code,
+                sys.executable,
+                "-m",
+                "whitted",
+                "render",
+                str(BRIEF),
+                "--size",
+                f"{size}x{size}",
+                "--aa",
+                "4",
+                "-o",
+                str(Path(folder) / "big.exr"),
+            ]
             result = subprocess.run(args, capture_output=True, text=True)
             lines = result.stdout.splitlines()
             wall, peak = float(lines[0]), int(lines[1]) * 1024
@@ -233,8 +285,11 @@ def at_scale(sizes: list[int]) -> None:
             kernel = float(match["render"])  # the render call's wall time, compile included
             files = [float(m) for m in re.findall(r"big\.png \(([\d.]+) s\)", result.stdout)]
             write_s = files[0] if files else float("nan")
-        print(f"| {size}x{size} | {peak / 2**30:.2f} | {wall:.1f} | {kernel:.1f} | {write_s:.1f} | "
-              f"{100 * write_s / kernel:.0f} % |", flush=True)
+        print(
+            f"| {size}x{size} | {peak / 2**30:.2f} | {wall:.1f} | {kernel:.1f} | {write_s:.1f} | "
+            f"{100 * write_s / kernel:.0f} % |",
+            flush=True,
+        )
 
 
 def growth(quick: bool) -> None:
@@ -243,40 +298,52 @@ def growth(quick: bool) -> None:
     print("|---|---|---|---|---|---|")
     sizes = [256, 512, 1024] if quick else [256, 512, 1024, 2048, 4096]
     cases = [("pixels", f"{s}x{s}", {"overrides": {"width": s, "height": s}, "spp": 1}) for s in sizes]
-    cases += [("spp", spp, {"overrides": {"width": 512, "height": 512}, "spp": spp})
-              for spp in ([1, 4, 16] if quick else [1, 4, 16, 64])]
-    cases += [("max_depth", depth, {"overrides": {"width": 512, "height": 512, "max_depth": depth}, "spp": 1})
-              for depth in ([1, 4, 16] if quick else [1, 2, 4, 8, 16])]
+    cases += [
+        ("spp", spp, {"overrides": {"width": 512, "height": 512}, "spp": spp})
+        for spp in ([1, 4, 16] if quick else [1, 4, 16, 64])
+    ]
+    cases += [
+        ("max_depth", depth, {"overrides": {"width": 512, "height": 512, "max_depth": depth}, "spp": 1})
+        for depth in ([1, 4, 16] if quick else [1, 2, 4, 8, 16])
+    ]
     for name, value, task in cases:
         result = measure({"scene": str(BRIEF), **task})
         rays = rays_of(result)
-        print(f"| {name} | {value} | {result['seconds']:.3f} | {rays / 1e6:.2f} M | "
-              f"{1e9 * result['seconds'] / rays:.0f} | {result['peak_bytes'] / 2**30:.2f} |", flush=True)
+        print(
+            f"| {name} | {value} | {result['seconds']:.3f} | {rays / 1e6:.2f} M | "
+            f"{1e9 * result['seconds'] / rays:.0f} | {result['peak_bytes'] / 2**30:.2f} |",
+            flush=True,
+        )
     text = BRIEF.read_text()
-    light = text[text.index("<emitter"):text.index("</emitter>") + len("</emitter>")]
+    light = text[text.index("<emitter") : text.index("</emitter>") + len("</emitter>")]
     with tempfile.TemporaryDirectory() as folder:
-        for count in ([1, 4] if quick else [1, 2, 4, 8]):
+        for count in [1, 4] if quick else [1, 2, 4, 8]:
             lights = "".join(light.replace('x="15"', f'x="{15 - 4 * k}"') for k in range(count))
             path = Path(folder) / f"lights_{count}.xml"
             path.write_text(text.replace(light, lights).replace('"textures/', f'"{ROOT}/scenes/textures/'))
             result = measure({"scene": str(path), "overrides": {"width": 512, "height": 512}, "spp": 1})
             rays = rays_of(result)
-            print(f"| lights | {count} | {result['seconds']:.3f} | {rays / 1e6:.2f} M | "
-                  f"{1e9 * result['seconds'] / rays:.0f} | {result['peak_bytes'] / 2**30:.2f} |", flush=True)
+            print(
+                f"| lights | {count} | {result['seconds']:.3f} | {rays / 1e6:.2f} M | "
+                f"{1e9 * result['seconds'] / rays:.0f} | {result['peak_bytes'] / 2**30:.2f} |",
+                flush=True,
+            )
 
 
 def specialised(size: int) -> None:
-    print(f"\n## 5. What specialising the kernel saves ({size}x{size}, the stage's spp; medians of 5, "
-          f"interleaved)\n")
-    print("| stage | specialised: kernel s | IR ops | everything compiled in: kernel s | IR ops | "
-          "kernel time saved | render wall saved |")
+    print(f"\n## 5. What specialising the kernel saves ({size}x{size}, the stage's spp; medians of 5, interleaved)\n")
+    print(
+        "| stage | specialised: kernel s | IR ops | everything compiled in: kernel s | IR ops | "
+        "kernel time saved | render wall saved |"
+    )
     print("|---|---|---|---|---|---|---|")
     for name, path in STAGES.items():
-        r = measure({"scene": str(path), "overrides": {"width": size, "height": size},
-                     "both_kernels": True})
-        print(f"| {name} | {r['on_kernel']:.3f} | {r['on_ops']} | {r['off_kernel']:.3f} | {r['off_ops']} | "
-              f"{100 * (1 - r['on_kernel'] / r['off_kernel']):.0f} % | {100 * (1 - r['on'] / r['off']):.0f} % |",
-              flush=True)
+        r = measure({"scene": str(path), "overrides": {"width": size, "height": size}, "both_kernels": True})
+        print(
+            f"| {name} | {r['on_kernel']:.3f} | {r['on_ops']} | {r['off_kernel']:.3f} | {r['off_ops']} | "
+            f"{100 * (1 - r['on_kernel'] / r['off_kernel']):.0f} % | {100 * (1 - r['on'] / r['off']):.0f} % |",
+            flush=True,
+        )
 
 
 # The Cornell box's renders, in a fresh interpreter: warm medians, interleaved; one JSON line.
@@ -307,8 +374,10 @@ print(json.dumps({name: {"s": statistics.median(ts), "mean": means[name]} for na
 
 def any_scene(size: int, spp_values: list[int]) -> None:
     print(f"\n## 6. Any Mitsuba scene: mi.cornell_box() at {size}x{size} (warm, medians of 7)\n")
-    print("| spp | whitted, depth 1, 1 emitter sample s | direct, emitter 1 bsdf 0 s | direct, emitter 1 "
-          "bsdf 1 s | whitted, depth 6 s | path, max_depth 7 s | mean: whitted / direct / path |")
+    print(
+        "| spp | whitted, depth 1, 1 emitter sample s | direct, emitter 1 bsdf 0 s | direct, emitter 1 "
+        "bsdf 1 s | whitted, depth 6 s | path, max_depth 7 s | mean: whitted / direct / path |"
+    )
     print("|---|---|---|---|---|---|---|")
     integrators = {
         "whitted1": {"type": "whitted", "units": "mitsuba", "max_depth": 1},
@@ -319,19 +388,28 @@ def any_scene(size: int, spp_values: list[int]) -> None:
     }
     for spp in spp_values:
         task = {"size": size, "spp": spp, "repeat": 7, "integrators": integrators}
-        out = subprocess.run([sys.executable, "-c", MEASURE_CORNELL, json.dumps(task)], capture_output=True,
-                             text=True, cwd=ROOT, check=True).stdout
+        out = subprocess.run(
+            [sys.executable, "-c", MEASURE_CORNELL, json.dumps(task)],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            check=True,
+        ).stdout
         r = json.loads(out.strip().splitlines()[-1])
-        print(f"| {spp} | {r['whitted1']['s']:.3f} | {r['direct']['s']:.3f} | {r['direct_mis']['s']:.3f} | "
-              f"{r['whitted6']['s']:.3f} | {r['path']['s']:.3f} | {r['whitted1']['mean']:.4f} / "
-              f"{r['direct']['mean']:.4f} / {r['path']['mean']:.4f} |", flush=True)
+        print(
+            f"| {spp} | {r['whitted1']['s']:.3f} | {r['direct']['s']:.3f} | {r['direct_mis']['s']:.3f} | "
+            f"{r['whitted6']['s']:.3f} | {r['path']['s']:.3f} | {r['whitted1']['mean']:.4f} / "
+            f"{r['direct']['mean']:.4f} / {r['path']['mean']:.4f} |",
+            flush=True,
+        )
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes: a smoke test")
-    parser.add_argument("--only", type=int, choices=range(1, 7), action="append",
-                        help="run only these parts (1 to 6; repeatable)")
+    parser.add_argument(
+        "--only", type=int, choices=range(1, 7), action="append", help="run only these parts (1 to 6; repeatable)"
+    )
     args = parser.parse_args()
     parts = set(args.only or range(1, 7))
     import mitsuba

@@ -4,6 +4,7 @@ Renders scenes/stages/01_flat.xml to out/01_flat.exr and .png and prints its sta
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 01".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

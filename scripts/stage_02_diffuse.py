@@ -4,6 +4,7 @@ Renders scenes/stages/02_diffuse.xml to out/02_diffuse.exr and .png and prints i
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 02".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

@@ -4,6 +4,7 @@ Renders scenes/stages/03_specular.xml to out/03_specular.exr and .png and prints
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 03".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

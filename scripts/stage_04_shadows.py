@@ -4,6 +4,7 @@ Renders scenes/stages/04_shadows.xml to out/04_shadows.exr and .png and prints i
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 04".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

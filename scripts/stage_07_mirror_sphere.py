@@ -4,6 +4,7 @@ Renders scenes/stages/07_mirror_sphere.xml to out/07_mirror_sphere.exr and .png 
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 07".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

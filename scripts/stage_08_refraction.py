@@ -4,6 +4,7 @@ Renders scenes/stages/08_refraction.xml to out/08_refraction.exr and .png and pr
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 08".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

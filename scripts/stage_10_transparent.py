@@ -4,6 +4,7 @@ Renders scenes/stages/10_transparent.xml to out/10_transparent.exr and .png and 
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 10".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

@@ -4,6 +4,7 @@ Renders scenes/stages/11_sphere_texture.xml to out/11_sphere_texture.exr and .pn
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 11".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

@@ -4,6 +4,7 @@ Renders scenes/stages/12_antialiasing.xml to out/12_antialiasing.exr and .png an
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 12".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

@@ -4,6 +4,7 @@ Renders scenes/stages/13_tinted_shadows.xml to out/13_tinted_shadows.exr and .pn
 Options: --size WxH, --variant V, --out DIR.
 What it adds, what to look for and what to try: docs/course.md, "Stage 13".
 """
+
 import sys
 
 from whitted.tools.cli import run_stage

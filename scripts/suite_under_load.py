@@ -31,24 +31,35 @@ while time.monotonic() < deadline:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3, help="suite runs in a row (default 3)")
-    parser.add_argument("--spinners", type=int, default=os.cpu_count() or 2,
-                        help="busy processes beside the suite (default: one a core)")
-    parser.add_argument("--max-hours", type=float, default=4.0,
-                        help="a spinner stops by itself after this long (default 4)")
+    parser.add_argument(
+        "--spinners",
+        type=int,
+        default=os.cpu_count() or 2,
+        help="busy processes beside the suite (default: one a core)",
+    )
+    parser.add_argument(
+        "--max-hours", type=float, default=4.0, help="a spinner stops by itself after this long (default 4)"
+    )
     parser.add_argument("pytest_args", nargs="*", help="after --: passed to pytest (default: -q, as README)")
     args = parser.parse_args()
     if args.runs < 1 or args.spinners < 0 or args.max_hours <= 0:
         parser.error("--runs must be 1 or more, --spinners 0 or more, --max-hours above 0")
 
     # the last argument names this script's process, so that its spinners can be told apart
-    spinners = [subprocess.Popen([sys.executable, "-c", SPIN, str(args.max_hours * 3600),
-                                  f"spinner-of-{os.getpid()}"]) for _ in range(args.spinners)]
+    spinners = [
+        subprocess.Popen([sys.executable, "-c", SPIN, str(args.max_hours * 3600), f"spinner-of-{os.getpid()}"])
+        for _ in range(args.spinners)
+    ]
     failed = 0
     try:
         for run in range(1, args.runs + 1):
             started = time.perf_counter()
-            result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                                     *args.pytest_args], cwd=ROOT, capture_output=True, text=True)
+            result = subprocess.run(
+                [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args.pytest_args],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+            )
             seconds = time.perf_counter() - started
             lines = result.stdout.strip().splitlines()
             summary = lines[-1] if lines else "(no output)"
@@ -59,8 +70,11 @@ def main() -> int:
                 log.write_text(result.stdout + result.stderr)
                 summary += f" (log: {log.relative_to(ROOT)})"
             load = ", ".join(f"{value:.1f}" for value in os.getloadavg())
-            print(f"run {run}/{args.runs} with {args.spinners} spinners: {summary}; {seconds:.0f} s wall; "
-                  f"load average {load}", flush=True)
+            print(
+                f"run {run}/{args.runs} with {args.spinners} spinners: {summary}; {seconds:.0f} s wall; "
+                f"load average {load}",
+                flush=True,
+            )
     finally:
         for spinner in spinners:
             spinner.kill()

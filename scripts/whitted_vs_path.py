@@ -29,21 +29,32 @@ def main() -> int:
 
     from whitted.tools.physical import compare_models, figure
 
-    results = compare_models(args.scene, size=args.size, spp=args.spp, integrator=args.integrator,
-                             echo=lambda line: print(line, file=sys.stderr))
+    results = compare_models(
+        args.scene,
+        size=args.size,
+        spp=args.spp,
+        integrator=args.integrator,
+        echo=lambda line: print(line, file=sys.stderr),
+    )
     m, f = results["metrics"], results["falloff_metrics"]
     name = results["integrator"]
     print(f"{Path(args.scene).name} at {args.size}; light scaled by pi d0^2, d0 = {results['d0']:.1f}\n")
     print("| images | FLIP | ΔE2000 mean | ΔE2000 p99 | RMSE | time (s) |")
     print("|---|---|---|---|---|---|")
-    print(f"| whitted (brief's units) vs whitted (Mitsuba's units) | {f['flip_mean']:.4f} | "
-          f"{f['de2000_mean']:.3f} | {f['de2000_p99']:.2f} | {f['rmse']:.4f} | "
-          f"{results['brief_s']:.2f} / {results['whitted_s']:.2f} |")
-    print(f"| whitted (Mitsuba's units) vs {name} {args.spp} spp | {m['flip_mean']:.4f} | "
-          f"{m['de2000_mean']:.3f} | {m['de2000_p99']:.2f} | {m['rmse']:.4f} | "
-          f"{results['whitted_s']:.2f} / {results['path_s']:.1f} |")
-    print(f"\nmean radiance: {name} {results['path_mean']:.5f}, of which whitted leaves out "
-          f"{results['left_out']:.5f} ({100 * results['left_out'] / results['path_mean']:.1f} %)")
+    print(
+        f"| whitted (brief's units) vs whitted (Mitsuba's units) | {f['flip_mean']:.4f} | "
+        f"{f['de2000_mean']:.3f} | {f['de2000_p99']:.2f} | {f['rmse']:.4f} | "
+        f"{results['brief_s']:.2f} / {results['whitted_s']:.2f} |"
+    )
+    print(
+        f"| whitted (Mitsuba's units) vs {name} {args.spp} spp | {m['flip_mean']:.4f} | "
+        f"{m['de2000_mean']:.3f} | {m['de2000_p99']:.2f} | {m['rmse']:.4f} | "
+        f"{results['whitted_s']:.2f} / {results['path_s']:.1f} |"
+    )
+    print(
+        f"\nmean radiance: {name} {results['path_mean']:.5f}, of which whitted leaves out "
+        f"{results['left_out']:.5f} ({100 * results['left_out'] / results['path_mean']:.1f} %)"
+    )
     Path(args.figure).parent.mkdir(parents=True, exist_ok=True)
     figure(results, args.figure)
     print(f"\nwrote {args.figure}")

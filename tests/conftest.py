@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -23,13 +22,24 @@ def pyproject() -> dict:
         import tomli as tomllib
 
     return tomllib.loads((ROOT / "pyproject.toml").read_text())
+
+
 SCENES = ROOT / "scenes"
 FAILURES = ROOT / "out" / "test-failures"
 
 
-def scene_xml(body: str, *, integrator: str = "", width: int = 9, height: int = 9, spp: int = 1,
-              fov: float = 40.0, origin: str = "0, 0, 0", target: str = "0, 0, -1",
-              up: str = "0, 1, 0") -> str:
+def scene_xml(
+    body: str,
+    *,
+    integrator: str = "",
+    width: int = 9,
+    height: int = 9,
+    spp: int = 1,
+    fov: float = 40.0,
+    origin: str = "0, 0, 0",
+    target: str = "0, 0, -1",
+    up: str = "0, 1, 0",
+) -> str:
     """A complete scene: a perspective camera, box filter, stratified sampler, whitted integrator."""
     return f"""<scene version="3.0.0">
     <default name="width" value="{width}"/>
@@ -56,8 +66,9 @@ def scene_xml(body: str, *, integrator: str = "", width: int = 9, height: int = 
 """
 
 
-def whitted_cli(*args, cwd=None, env: dict | None = None, timeout: float = 300,
-                drop_env: tuple = ()) -> subprocess.CompletedProcess:
+def whitted_cli(
+    *args, cwd=None, env: dict | None = None, timeout: float = 300, drop_env: tuple = ()
+) -> subprocess.CompletedProcess:
     """Run the command ``whitted ARGS`` (``python -m whitted``) as a user does, in ``cwd``, with the
     process's environment plus ``env`` and less ``drop_env``.
 
@@ -73,8 +84,15 @@ def whitted_cli(*args, cwd=None, env: dict | None = None, timeout: float = 300,
     read_end, write_end = os.pipe()
     full_env["WHITTED_TEST_MOMENTS"] = str(write_end)
     try:
-        result = subprocess.run([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=full_env,
-                                capture_output=True, text=True, timeout=timeout, pass_fds=(write_end,))
+        result = subprocess.run(
+            [sys.executable, "-m", "whitted", *map(str, args)],
+            cwd=cwd,
+            env=full_env,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            pass_fds=(write_end,),
+        )
     finally:
         os.close(write_end)
     with os.fdopen(read_end) as reported:
@@ -97,9 +115,15 @@ class StartedCommand:
         env["WHITTED_TEST_MOMENTS"] = str(write_end)
         self.timeout = timeout
         self.reached: list[str] = []
-        self.process = subprocess.Popen([sys.executable, "-m", "whitted", *map(str, args)], cwd=cwd, env=env,
-                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                        pass_fds=(write_end,))
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "whitted", *map(str, args)],
+            cwd=cwd,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            pass_fds=(write_end,),
+        )
         os.close(write_end)
         self.reported = os.fdopen(read_end)
 
@@ -161,8 +185,11 @@ EVERY_PLUGIN = """
 """  # a light, each BSDF and texture of ours on five shapes
 
 
-def every_plugin(floor, globe, window_inside: str = '<bsdf type="phong"><rgb name="diffuse_reflectance" '
-                                                  'value="0.2, 0.5, 0.2"/></bsdf>') -> str:
+def every_plugin(
+    floor,
+    globe,
+    window_inside: str = '<bsdf type="phong"><rgb name="diffuse_reflectance" value="0.2, 0.5, 0.2"/></bsdf>',
+) -> str:
     """The scene body of every plugin of ours: ``floor`` and ``globe`` the planar's and the
     spheremap's images, ``window_inside`` the BSDF inside the passthrough."""
     return EVERY_PLUGIN.format(floor=floor, globe=globe, window_inside=window_inside)
@@ -205,10 +232,10 @@ def write_scene(folder: Path, xml: str, name: str = "scene.xml") -> Path:
 
 def render(path: Path, variant: str = "llvm_ad_rgb", **overrides):
     """(image as float64 numpy, the scene) rendered by the plugins in ``variant``."""
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
+
+    import mitsuba as mi
 
     whitted.register(variant)
     scene = load_file(path, **(overrides or {}))
@@ -248,8 +275,12 @@ def largest_kernels(*paths, **overrides) -> list[int]:
     import subprocess
     import sys
 
-    result = subprocess.run([sys.executable, "-c", LARGEST_KERNEL, json.dumps(overrides), *map(str, paths)],
-                            capture_output=True, text=True, cwd=ROOT)
+    result = subprocess.run(
+        [sys.executable, "-c", LARGEST_KERNEL, json.dumps(overrides), *map(str, paths)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert result.returncode == 0, result.stderr
     return [int(line) for line in result.stdout.split()]
 

@@ -33,11 +33,11 @@ import sys
 import sysconfig
 from pathlib import Path
 
+from whitted import libllvm
+
 import pytest
 
 from conftest import ROOT, SCENES, pyproject, whitted_cli
-
-from whitted import libllvm
 
 X86_64_LINUX = sys.platform == "linux" and platform.machine() == "x86_64"
 needs_the_wheel = pytest.mark.skipif(not X86_64_LINUX, reason="karellen-llvm-core ships for x86-64 Linux only")
@@ -75,11 +75,16 @@ print(json.dumps(report))
 def probe(pth: str, first: str, *, env: dict | None = None, wrap: tuple = ()) -> dict:
     import json
 
-    environment = {k: v for k, v in os.environ.items()
-                   if k not in ("DRJIT_LIBLLVM_PATH", "WHITTED_FAKE_LLVM_VERSION")}
+    environment = {k: v for k, v in os.environ.items() if k not in ("DRJIT_LIBLLVM_PATH", "WHITTED_FAKE_LLVM_VERSION")}
     environment.update(env or {})
-    result = subprocess.run([*wrap, sys.executable, "-c", PROBE, pth, first, str(STAGE)], capture_output=True,
-                            text=True, env=environment, cwd=ROOT, timeout=300)
+    result = subprocess.run(
+        [*wrap, sys.executable, "-c", PROBE, pth, first, str(STAGE)],
+        capture_output=True,
+        text=True,
+        env=environment,
+        cwd=ROOT,
+        timeout=300,
+    )
     if result.returncode == 77:
         pytest.skip(f"cannot hide the system's libLLVM here: {result.stderr.strip()}")
     assert result.returncode == 0, result.stderr
@@ -98,8 +103,12 @@ def test_pyproject_asks_for_the_llvm_wheel_on_x86_64_linux_only():
     dependencies = pyproject()["project"]["dependencies"]
     (wheel,) = [Requirement(d) for d in dependencies if d.startswith(libllvm.WHEEL)]
     assert str(wheel.specifier) == "==19.1.7"  # 23.x: Dr.Jit's LLVM initialisation fails
-    for system, machine, wanted in [("linux", "x86_64", True), ("linux", "aarch64", False),
-                                    ("darwin", "x86_64", False), ("win32", "AMD64", False)]:
+    for system, machine, wanted in [
+        ("linux", "x86_64", True),
+        ("linux", "aarch64", False),
+        ("darwin", "x86_64", False),
+        ("win32", "AMD64", False),
+    ]:
         assert wheel.marker.evaluate({"sys_platform": system, "platform_machine": machine}) is wanted
 
 
@@ -141,8 +150,9 @@ def test_mitsuba_imported_first_leaves_dr_jit_to_the_system_and_says_so_when_tha
         assert "import whitted first" in seen["refused"] and f"DRJIT_LIBLLVM_PATH={packaged()}" in seen["refused"]
     # what it says where the system has none (a pretended load failure, so on every machine)
     refused = probe("no .pth", "mitsuba", env={"WHITTED_FAKE_LLVM_VERSION": "-1"})["refused"]
-    assert refused.startswith("variant 'llvm_ad_rgb' cannot run: no libLLVM could be loaded; mitsuba (or drjit) "
-                              "was imported before whitted")
+    assert refused.startswith(
+        "variant 'llvm_ad_rgb' cannot run: no libLLVM could be loaded; mitsuba (or drjit) was imported before whitted"
+    )
     assert "import whitted first" in refused and f"DRJIT_LIBLLVM_PATH={packaged()}" in refused
     assert "whitted.register('scalar_rgb')" in refused
 
@@ -163,16 +173,30 @@ def can_unshare() -> bool:
     """Whether this process may make a private mount namespace (root, and a kernel that lets it)."""
     if os.geteuid() != 0 or shutil.which("unshare") is None:
         return False
-    return subprocess.run(["unshare", "--mount", "--propagation", "private", "true"],
-                          capture_output=True, timeout=30).returncode == 0
+    return (
+        subprocess.run(
+            ["unshare", "--mount", "--propagation", "private", "true"], capture_output=True, timeout=30
+        ).returncode
+        == 0
+    )
 
 
 @needs_the_wheel
 @pytest.mark.skipif(not can_unshare(), reason="hiding the system's libLLVM takes root (a private mount namespace)")
 def test_on_a_machine_without_a_system_llvm(tmp_path):
     def hidden(scratch):
-        return ("unshare", "--mount", "--propagation", "private", "bash", "-c", HIDE_SYSTEM_LLVM, "hide",
-                SYSTEM_LIBRARIES, str(tmp_path / scratch))
+        return (
+            "unshare",
+            "--mount",
+            "--propagation",
+            "private",
+            "bash",
+            "-c",
+            HIDE_SYSTEM_LLVM,
+            "hide",
+            SYSTEM_LIBRARIES,
+            str(tmp_path / scratch),
+        )
 
     seen = probe("no .pth", "whitted", wrap=hidden("whitted first"))
     assert seen["loaded"] == [packaged()] and "rendered" in seen
@@ -195,13 +219,31 @@ def test_the_command_says_so_in_one_line_where_no_libllvm_can_be_loaded(tmp_path
     missing = tmp_path / "nowhere" / "libLLVM.so.19.1"
     out = tmp_path / "out"
     out.mkdir()
-    result = whitted_cli("render", STAGE, "--size", "8x8", "-o", out / "x.exr", "--variant", "llvm_ad_rgb",
-                         env={"DRJIT_LIBLLVM_PATH": str(missing)}, drop_env=("WHITTED_FAKE_LLVM_VERSION",))
+    result = whitted_cli(
+        "render",
+        STAGE,
+        "--size",
+        "8x8",
+        "-o",
+        out / "x.exr",
+        "--variant",
+        "llvm_ad_rgb",
+        env={"DRJIT_LIBLLVM_PATH": str(missing)},
+        drop_env=("WHITTED_FAKE_LLVM_VERSION",),
+    )
     line = assert_one_line(result, 2, "error")
     assert f"DRJIT_LIBLLVM_PATH names {missing}, which does not exist" in line and "--variant scalar_rgb" in line
     assert not list(out.iterdir())
-    result = whitted_cli("render", STAGE, "--size", "8x8", "-o", out / "x.exr",
-                         env={"DRJIT_LIBLLVM_PATH": str(missing)}, drop_env=("WHITTED_FAKE_LLVM_VERSION",))
+    result = whitted_cli(
+        "render",
+        STAGE,
+        "--size",
+        "8x8",
+        "-o",
+        out / "x.exr",
+        env={"DRJIT_LIBLLVM_PATH": str(missing)},
+        drop_env=("WHITTED_FAKE_LLVM_VERSION",),
+    )
     line = assert_one_line(result, 0, "warning")
     assert "falling back to scalar_rgb" in line and str(missing) in line
     assert (out / "x.exr").is_file() and "scalar_rgb" in result.stdout
@@ -212,8 +254,18 @@ OLD_LLVM = sorted(glob.glob(f"{SYSTEM_LIBRARIES}/libLLVM-1[0-6].so.1"))
 
 @pytest.mark.skipif(not OLD_LLVM, reason="no libLLVM older than 17 installed here")
 def test_a_real_old_libllvm_is_refused_in_one_line_not_an_abort(tmp_path):
-    result = whitted_cli("render", STAGE, "--size", "8x8", "-o", tmp_path / "x.exr", "--variant", "llvm_ad_rgb",
-                         env={"DRJIT_LIBLLVM_PATH": OLD_LLVM[-1]}, drop_env=("WHITTED_FAKE_LLVM_VERSION",))
+    result = whitted_cli(
+        "render",
+        STAGE,
+        "--size",
+        "8x8",
+        "-o",
+        tmp_path / "x.exr",
+        "--variant",
+        "llvm_ad_rgb",
+        env={"DRJIT_LIBLLVM_PATH": OLD_LLVM[-1]},
+        drop_env=("WHITTED_FAKE_LLVM_VERSION",),
+    )
     line = assert_one_line(result, 2, "error")
     assert "is too old for Mitsuba's llvm variants" in line and "unset DRJIT_LIBLLVM_PATH" in line
     assert not (tmp_path / "x.exr").exists()

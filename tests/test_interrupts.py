@@ -36,7 +36,7 @@ BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/tex
 def cold_scene(folder: Path, name: str = "cold.xml") -> Path:
     """The brief's scene with an ambient term no kernel was compiled for yet (it is a literal of
     the kernel): its render compiles for about half a second, a moment Ctrl-C can land in."""
-    value = f"0.2{random.randrange(10 ** 8):08d}"
+    value = f"0.2{random.randrange(10**8):08d}"
     text = BRIEF.replace('<rgb name="ambient" value="0.2"/>', f'<rgb name="ambient" value="{value}"/>')
     assert text != BRIEF
     path = folder / name
@@ -46,8 +46,13 @@ def cold_scene(folder: Path, name: str = "cold.xml") -> Path:
 
 def run(*args, cwd, moment=None, timeout=120):
     """``whitted ARGS``, interrupted at ``moment`` (None: not interrupted)."""
-    return whitted_cli(*args, cwd=cwd, timeout=timeout, drop_env=("WHITTED_TEST_INTERRUPT",),
-                       env={"WHITTED_TEST_INTERRUPT": moment} if moment is not None else None)
+    return whitted_cli(
+        *args,
+        cwd=cwd,
+        timeout=timeout,
+        drop_env=("WHITTED_TEST_INTERRUPT",),
+        env={"WHITTED_TEST_INTERRUPT": moment} if moment is not None else None,
+    )
 
 
 def files_under(folder: Path) -> list[str]:
@@ -73,22 +78,24 @@ def assert_complete(result, out: Path, names: list[str]):
             assert read_exr(out / name).shape[2] == 3
 
 
-@pytest.mark.parametrize("moment", [
-    "start",         # the first line of main: before the arguments are read
-    "start+0.15",    # inside the imports of Dr.Jit and Mitsuba (once an abort at exit)
-    "load",          # before Mitsuba's loader
-    "load+0.01",     # inside it: our plugins' constructors run Python
-    "render",        # before the render call (inside it: the test after this one)
-    "write",         # the temporaries made, the encoders about to start
-    "write+0.003",   # inside the encoders, on their threads
-])
+@pytest.mark.parametrize(
+    "moment",
+    [
+        "start",  # the first line of main: before the arguments are read
+        "start+0.15",  # inside the imports of Dr.Jit and Mitsuba (once an abort at exit)
+        "load",  # before Mitsuba's loader
+        "load+0.01",  # inside it: our plugins' constructors run Python
+        "render",  # before the render call (inside it: the test after this one)
+        "write",  # the temporaries made, the encoders about to start
+        "write+0.003",  # inside the encoders, on their threads
+    ],
+)
 def test_ctrl_c_at_a_moment_of_a_render_is_exit_130_one_line_and_no_file(moment, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     (out / "x.png").write_bytes(b"an older png")  # what was there stays as it was
     scene = cold_scene(tmp_path)
-    result = run("render", scene, "--size", "96x96", "--aa", "3", "-o", out / "x.exr", cwd=tmp_path,
-                 moment=moment)
+    result = run("render", scene, "--size", "96x96", "--aa", "3", "-o", out / "x.exr", cwd=tmp_path, moment=moment)
     assert_interrupted(result, out, ["x.png"])
     assert (out / "x.png").read_bytes() == b"an older png"
 
@@ -102,8 +109,9 @@ def test_ctrl_c_inside_the_render_call_is_exit_130_one_line_and_no_file(moment, 
     out = tmp_path / "out"
     out.mkdir()
     (out / "x.png").write_bytes(b"an older png")
-    result = run("render", cold_scene(tmp_path), "--size", "96x96", "--aa", "3", "-o", out / "x.exr",
-                 cwd=tmp_path, moment=moment)
+    result = run(
+        "render", cold_scene(tmp_path), "--size", "96x96", "--aa", "3", "-o", out / "x.exr", cwd=tmp_path, moment=moment
+    )
     assert_interrupted(result, out, ["x.png"])
     assert (out / "x.png").read_bytes() == b"an older png"
 
@@ -121,8 +129,7 @@ def test_ctrl_c_once_the_files_are_in_place_is_too_late_and_the_render_ends_as_u
     (Six times: after a render is where the lost SIGINT handler crashed the process.)"""
     out = tmp_path / "out"
     out.mkdir()
-    result = run("render", SCENES / "brief.xml", "--size", "24x24", "-o", out / "x.exr", cwd=tmp_path,
-                 moment="commit")
+    result = run("render", SCENES / "brief.xml", "--size", "24x24", "-o", out / "x.exr", cwd=tmp_path, moment="commit")
     assert_complete(result, out, ["x.exr", "x.png"])
     assert result.stdout.strip().splitlines()[-1].startswith("24x24, 4 spp")
 
@@ -132,8 +139,16 @@ def test_ctrl_c_while_writing_after_a_render_is_exit_130_and_no_file(repeat, tmp
     """SIGINT after the render, in the encoders' time: no file, no temporary, no crash."""
     out = tmp_path / "out"
     out.mkdir()
-    result = run("render", SCENES / "brief.xml", "--size", "64x64", "-o", out / "x.exr",
-                 cwd=tmp_path, moment=f"write+{0.001 * repeat}")
+    result = run(
+        "render",
+        SCENES / "brief.xml",
+        "--size",
+        "64x64",
+        "-o",
+        out / "x.exr",
+        cwd=tmp_path,
+        moment=f"write+{0.001 * repeat}",
+    )
     assert_interrupted(result, out, [])
 
 
@@ -181,8 +196,7 @@ def test_ctrl_c_in_stages_leaves_no_stage_image_no_sheet_and_no_folder(tmp_path)
         (scenes / name).write_text((SCENES / "stages" / name).read_text())
     for moment in ("start", "render", "write", "write+0.003"):
         out = tmp_path / f"sheet_{moment}"
-        result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path,
-                     moment=moment)
+        result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path, moment=moment)
         assert_interrupted(result, out, [])
         assert not out.exists()
 
@@ -193,11 +207,9 @@ def test_stages_interrupted_after_the_commit_writes_every_stage_and_the_sheet(tm
     for name in ("02_diffuse.xml", "04_shadows.xml"):
         (scenes / name).write_text((SCENES / "stages" / name).read_text())
     out = tmp_path / "sheet"
-    result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path,
-                 moment="commit")
+    result = run("stages", "--scenes", scenes, "--size", "16x16", "--out", out, cwd=tmp_path, moment="commit")
     assert result.returncode == 0 and result.stderr == "", result.stderr
-    assert files_under(out) == ["02_diffuse.exr", "02_diffuse.png", "04_shadows.exr", "04_shadows.png",
-                                "stages.png"]
+    assert files_under(out) == ["02_diffuse.exr", "02_diffuse.png", "04_shadows.exr", "04_shadows.png", "stages.png"]
 
 
 SIGINT_AFTER_RENDER = """
@@ -221,8 +233,13 @@ except KeyboardInterrupt:
 def test_a_sigint_after_a_whitted_render_in_python_raises_keyboard_interrupt(tmp_path):
     """After mi.render with the whitted integrator, Python's SIGINT handler is Python's again:
     Ctrl-C raises KeyboardInterrupt (before the fix it was swallowed, or crashed the process)."""
-    result = subprocess.run([sys.executable, "-c", SIGINT_AFTER_RENDER, str(SCENES / "brief.xml")],
-                            capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    result = subprocess.run(
+        [sys.executable, "-c", SIGINT_AFTER_RENDER, str(SCENES / "brief.xml")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr[-2000:]
     assert result.stdout.strip() == "KeyboardInterrupt"
 

@@ -24,19 +24,32 @@ import pytest
 from conftest import ROOT
 
 PACKAGE = ROOT / "plugins" / "whitted"
-FORBIDDEN = ("mitsuba", "drjit", "whitted.bsdfs", "whitted.textures", "whitted.integrators",
-             "whitted.plugin", "whitted.render", "whitted.sampling")
+FORBIDDEN = (
+    "mitsuba",
+    "drjit",
+    "whitted.bsdfs",
+    "whitted.textures",
+    "whitted.integrators",
+    "whitted.plugin",
+    "whitted.render",
+    "whitted.sampling",
+)
 FREE_LAYERS = ("scene", "images", "reference")
 
 
 def modules_of(layer: str) -> list[str]:
-    return sorted("whitted." + ".".join(path.relative_to(PACKAGE).with_suffix("").parts).removesuffix(".__init__")
-                  for path in (PACKAGE / layer).rglob("*.py"))
+    return sorted(
+        "whitted." + ".".join(path.relative_to(PACKAGE).with_suffix("").parts).removesuffix(".__init__")
+        for path in (PACKAGE / layer).rglob("*.py")
+    )
 
 
 def loaded_after_importing(modules: list[str]) -> list[str]:
-    code = ("import sys\n" + "".join(f"import {m}\n" for m in modules) +
-            f"print(','.join(m for m in {FORBIDDEN!r} if m in sys.modules))")
+    code = (
+        "import sys\n"
+        + "".join(f"import {m}\n" for m in modules)
+        + f"print(','.join(m for m in {FORBIDDEN!r} if m in sys.modules))"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert result.returncode == 0, result.stderr
     return [name for name in result.stdout.strip().split(",") if name]
@@ -56,9 +69,16 @@ def test_no_function_of_a_mitsuba_free_layer_imports_mitsuba(layer):
     found = []
     for path in (PACKAGE / layer).rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            names = ([alias.name for alias in node.names] if isinstance(node, ast.Import) else
-                     [node.module or ""] if isinstance(node, ast.ImportFrom) and node.level == 0 else [])
-            found += [f"{path.name}:{node.lineno} {name}" for name in names if name.split(".")[0] in ("mitsuba", "drjit")]
+            names = (
+                [alias.name for alias in node.names]
+                if isinstance(node, ast.Import)
+                else [node.module or ""]
+                if isinstance(node, ast.ImportFrom) and node.level == 0
+                else []
+            )
+            found += [
+                f"{path.name}:{node.lineno} {name}" for name in names if name.split(".")[0] in ("mitsuba", "drjit")
+            ]
     assert not found, found
 
 
@@ -100,15 +120,16 @@ def imports_of(path: Path) -> list[tuple[int, str]]:
         if isinstance(node, ast.Import):
             targets = [alias.name for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
-            base = package.split(".")[:len(package.split(".")) - node.level + 1] if node.level else []
+            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
             module = ".".join(base + ([node.module] if node.module else []))
             targets = [module] + [f"{module}.{alias.name}" for alias in node.names]
         else:
             continue
         for target in targets:
             parts = target.split(".")
-            while parts and not (PACKAGE.parent.joinpath(*parts).with_suffix(".py").exists()
-                                 or PACKAGE.parent.joinpath(*parts).is_dir()):
+            while parts and not (
+                PACKAGE.parent.joinpath(*parts).with_suffix(".py").exists() or PACKAGE.parent.joinpath(*parts).is_dir()
+            ):
                 parts = parts[:-1]  # "from .x import name": name is no module
             if parts and parts[0] == "whitted":
                 found.append((node.lineno, ".".join(parts)))
@@ -144,6 +165,13 @@ def test_every_import_goes_up_the_layout():
 def test_the_layout_test_sees_an_import_that_goes_down(monkeypatch):
     text = (PACKAGE / "scene" / "checks.py").read_text()
     original = Path.read_text
-    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: text + "\nfrom ..render import start\n"
-                        if self == PACKAGE / "scene" / "checks.py" else original(self, *a, **k))
+    monkeypatch.setattr(
+        Path,
+        "read_text",
+        lambda self, *a, **k: (
+            text + "\nfrom ..render import start\n"
+            if self == PACKAGE / "scene" / "checks.py"
+            else original(self, *a, **k)
+        ),
+    )
     assert [edge for edge in edges_against_the_layout() if "scene/checks.py" in edge and "render" in edge]

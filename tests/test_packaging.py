@@ -26,10 +26,15 @@ from conftest import ROOT, pyproject
 
 def test_the_packages_listed_in_pyproject_are_the_trees():
     config = pyproject()["tool"]["setuptools"]
-    tree = {".".join(path.parent.relative_to(ROOT / "plugins").parts)
-            for path in (ROOT / "plugins" / "whitted").rglob("__init__.py")}
-    scenes = {".".join(("whitted", "shipped_scenes", *folder.relative_to(ROOT / "scenes").parts))
-              for folder in [ROOT / "scenes", *(ROOT / "scenes").rglob("*")] if folder.is_dir()}
+    tree = {
+        ".".join(path.parent.relative_to(ROOT / "plugins").parts)
+        for path in (ROOT / "plugins" / "whitted").rglob("__init__.py")
+    }
+    scenes = {
+        ".".join(("whitted", "shipped_scenes", *folder.relative_to(ROOT / "scenes").parts))
+        for folder in [ROOT / "scenes", *(ROOT / "scenes").rglob("*")]
+        if folder.is_dir()
+    }
     assert set(config["packages"]) == tree | scenes
     assert config["package-dir"]["whitted.shipped_scenes"] == "scenes"
 
@@ -38,8 +43,12 @@ def test_the_packages_listed_in_pyproject_are_the_trees():
 def built(tmp_path_factory):
     """(the wheel built from the tree, what the build printed)."""
     wheels = tmp_path_factory.mktemp("wheels")
-    result = subprocess.run([sys.executable, "-m", "pip", "wheel", "-v", "--no-deps", str(ROOT), "-w", str(wheels)],
-                            capture_output=True, text=True, cwd=wheels)
+    result = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "-v", "--no-deps", str(ROOT), "-w", str(wheels)],
+        capture_output=True,
+        text=True,
+        cwd=wheels,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     (wheel,) = wheels.glob("whitted_mitsuba-*.whl")
     return wheel, result.stdout + result.stderr
@@ -55,24 +64,41 @@ def installed(built, tmp_path_factory):
     elsewhere.mkdir()
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, capture_output=True)
     python = venv / "bin" / "python"
-    packages = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
-                              check=True, capture_output=True, text=True).stdout.strip()
+    packages = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     ours = sysconfig.get_path("purelib")  # Mitsuba, Dr.Jit, numpy, ... of the test environment
     Path(packages, "test_environment.pth").write_text(ours + "\n")
-    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps", str(built[0])],
-                   check=True, capture_output=True, cwd=base)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-deps", str(built[0])],
+        check=True,
+        capture_output=True,
+        cwd=base,
+    )
     return venv / "bin", elsewhere
 
 
 def run_installed(installed, *args, program="python"):
     bin_folder, elsewhere = installed
-    return subprocess.run([str(bin_folder / program), *args], capture_output=True, text=True, cwd=elsewhere,
-                          timeout=300, env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
+    return subprocess.run(
+        [str(bin_folder / program), *args],
+        capture_output=True,
+        text=True,
+        cwd=elsewhere,
+        timeout=300,
+        env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"},
+    )
 
 
 def test_the_installed_package_finds_its_own_shipped_scenes(installed):
-    result = run_installed(installed, "-c", "import whitted, whitted.scene.shipped as s; print(whitted.__file__); "
-                                            "print(s.folder()); print(len(s.names()))")
+    result = run_installed(
+        installed,
+        "-c",
+        "import whitted, whitted.scene.shipped as s; print(whitted.__file__); print(s.folder()); print(len(s.names()))",
+    )
     assert result.returncode == 0, result.stderr
     package, scenes, count = result.stdout.split()
     venv = str(installed[0].parent)
@@ -115,8 +141,10 @@ print(json.dumps({"how": libllvm.how, "loaded": loaded, "shape": list(image.shap
 """
 
 
-@pytest.mark.skipif(not (Path(sys.prefix) / "lib" / "libLLVM.so.19.1").is_file(),
-                    reason="this environment has no packaged libLLVM beside its Python (scripts/install.sh makes one)")
+@pytest.mark.skipif(
+    not (Path(sys.prefix) / "lib" / "libLLVM.so.19.1").is_file(),
+    reason="this environment has no packaged libLLVM beside its Python (scripts/install.sh makes one)",
+)
 def test_the_wheel_installed_by_pip_points_drjit_at_the_environments_libllvm_with_mitsuba_first(installed):
     """The wheel's own .pth file, not install.sh: in a fresh environment where pip installed the
     wheel, and whose lib/ holds the libLLVM that karellen-llvm-core installs there (linked from
@@ -124,8 +152,12 @@ def test_the_wheel_installed_by_pip_points_drjit_at_the_environments_libllvm_wit
     import json
 
     bin_folder, _ = installed
-    purelib = subprocess.run([str(bin_folder / "python"), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
-                             check=True, capture_output=True, text=True).stdout.strip()
+    purelib = subprocess.run(
+        [str(bin_folder / "python"), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     assert (Path(purelib) / "whitted-libllvm.pth").is_file()
     lib = bin_folder.parent / "lib"
     for item in (Path(sys.prefix) / "lib").iterdir():
@@ -133,8 +165,14 @@ def test_the_wheel_installed_by_pip_points_drjit_at_the_environments_libllvm_wit
             if not (lib / item.name).exists():
                 (lib / item.name).symlink_to(item)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "DRJIT_LIBLLVM_PATH")}
-    result = subprocess.run([str(bin_folder / "python"), "-c", MITSUBA_FIRST], capture_output=True, text=True,
-                            cwd=installed[1], timeout=300, env=env)
+    result = subprocess.run(
+        [str(bin_folder / "python"), "-c", MITSUBA_FIRST],
+        capture_output=True,
+        text=True,
+        cwd=installed[1],
+        timeout=300,
+        env=env,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     seen = json.loads(result.stdout.strip().splitlines()[-1])
     assert seen["how"] == "packaged" and seen["loaded"] == [os.path.realpath(lib / "libLLVM.so.19.1")], seen

@@ -22,17 +22,26 @@ def snippets() -> list[str]:
 
 def test_the_guide_has_a_snippet_for_each_part_of_the_api():
     text = "\n".join(snippets())
-    for call in ("whitted.register(", "whitted.load_file(", "ray_counts()", "render_file(", "stats.line()",
-                 "save_render(", "reference.render_scene(", "physical.compare_models(",
-                 "convert_to_bitmap(", "params.update()", "WhittedError"):
+    for call in (
+        "whitted.register(",
+        "whitted.load_file(",
+        "ray_counts()",
+        "render_file(",
+        "stats.line()",
+        "save_render(",
+        "reference.render_scene(",
+        "physical.compare_models(",
+        "convert_to_bitmap(",
+        "params.update()",
+        "WhittedError",
+    ):
         assert call in text, call
 
 
 def test_the_guides_snippets_run_as_written_from_any_directory(tmp_path):
     program = "\n".join(snippets())
-    result = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, cwd=tmp_path,
-                            timeout=600)
+    result = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
-    assert "the scene has no <default name=\"glow\">" in result.stdout
+    assert 'the scene has no <default name="glow">' in result.stdout
     for written in ("shadows.exr", "shadows.png", "whitted_vs_path.png"):
         assert (tmp_path / written).is_file(), written

@@ -14,8 +14,9 @@ QUICK = "tests/tools/test_cli.py::test_progress_in_a_log_leaves_out_quick_steps"
 def run_script(*args) -> tuple[subprocess.CompletedProcess, int]:
     """The script's result, and how many of its spinners are still running after it ended (found
     by their command line, which names the script's process)."""
-    process = subprocess.Popen([sys.executable, SCRIPT, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True, cwd=ROOT)
+    process = subprocess.Popen(
+        [sys.executable, SCRIPT, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT
+    )
     stdout, stderr = process.communicate(timeout=300)
     found = subprocess.run(["pgrep", "-fc", f"spinner-of-{process.pid}$"], capture_output=True, text=True)
     return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr), int(found.stdout or 0)

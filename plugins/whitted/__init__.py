@@ -27,7 +27,7 @@ from . import libllvm  # noqa: E402  (first: points Dr.Jit at whitted's libLLVM 
 
 libllvm.point_drjit_at_it()
 
-from .errors import WhittedError  # noqa: E402  (no Mitsuba: the one exception type of the package)
+from .errors import WhittedError  # noqa: E402, F401  (no Mitsuba: the one exception type of the package)
 
 
 def register(variant: str | None = None) -> str:

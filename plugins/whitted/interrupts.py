@@ -21,15 +21,14 @@ import signal
 import threading
 from contextlib import contextmanager
 
-
 # ---- Ctrl-C ------------------------------------------------------------------------------------
 
 
 class _Sigint:
-    held = 0          # depth of the held_interrupts blocks open (main thread)
-    pending = False   # a SIGINT came while held
-    seen = False      # a SIGINT came to this handler (since install_interrupt_handler)
-    done = False      # finished(): the command's files are in place; SIGINT is ignored
+    held = 0  # depth of the held_interrupts blocks open (main thread)
+    pending = False  # a SIGINT came while held
+    seen = False  # a SIGINT came to this handler (since install_interrupt_handler)
+    done = False  # finished(): the command's files are in place; SIGINT is ignored
     installed = False  # install_interrupt_handler() ran, and restore_interrupt_handler() not yet
 
 

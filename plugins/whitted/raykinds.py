@@ -12,10 +12,10 @@ from enum import IntEnum
 class RayKind(IntEnum):
     """A ray's job; its value indexes the per-kind counters."""
 
-    CAMERA = 0       # from the camera through a pixel
-    SHADOW = 1       # from a hit point toward a point light (one per surface crossed, tinted)
-    REFLECTED = 2    # a perfect-mirror child
-    REFRACTED = 3    # a child through glass (dielectric, thindielectric)
+    CAMERA = 0  # from the camera through a pixel
+    SHADOW = 1  # from a hit point toward a point light (one per surface crossed, tinted)
+    REFLECTED = 2  # a perfect-mirror child
+    REFRACTED = 3  # a child through glass (dielectric, thindielectric)
     PASSTHROUGH = 4  # a child straight through a pass-through surface
 
     @property

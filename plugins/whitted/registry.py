@@ -34,8 +34,7 @@ def register_all(variant: str | None = None) -> str:
     if warning:
         warnings.warn(warning, RuntimeWarning, stacklevel=2)
     if not classes.registered(active):
-        registrars = {"texture": mi.register_texture, "bsdf": mi.register_bsdf,
-                      "integrator": mi.register_integrator}
+        registrars = {"texture": mi.register_texture, "bsdf": mi.register_bsdf, "integrator": mi.register_integrator}
         defined = {}
         for name, kind, module in PLUGINS:
             cls = module.define()

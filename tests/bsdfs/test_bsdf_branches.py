@@ -47,8 +47,8 @@ from conftest import SCENES, scene_xml, write_scene
 BUMPS = str(SCENES / "textures" / "bumps.png")
 SIDES = {"front": (0.0, 30.0, 60.0, 85.0), "back": (180.0, 150.0, 120.0, 95.0)}  # from +z
 ANGLES = SIDES["front"] + SIDES["back"]  # every case samples both sides in one call
-N = 50_000        # lanes an angle
-SIGMAS = 5.0      # P(|z| > 5) = 5.7e-7 a comparison; ~5000 comparisons: a false alarm ~3e-3 (fixed seeds)
+N = 50_000  # lanes an angle
+SIGMAS = 5.0  # P(|z| > 5) = 5.7e-7 a comparison; ~5000 comparisons: a false alarm ~3e-3 (fixed seeds)
 # float32 slack: a lobe chosen with probability 1 has a standard error of 0 and its weight comes
 # out of a different call (component-restricted vs full): measured equal to the bit, 1e-6 allowed.
 SLACK = 1e-6
@@ -58,6 +58,7 @@ MODES = ("Radiance", "Importance")
 
 # ---- The BSDFs ------------------------------------------------------------------------------
 
+
 def rgb(*value) -> dict:
     return {"type": "rgb", "value": list(value)}
 
@@ -65,8 +66,12 @@ def rgb(*value) -> dict:
 def bumps(nested: dict) -> dict:
     # scale 0.2: bumps.png's height changes by up to ~10 per uv unit; at uv (0.37, 0.61) with
     # dp/du = (1, 0, 0) the shading normal tilts by 0.41 rad, enough to move every lobe.
-    return {"type": "bumpmap", "scale": 0.2,
-            "height": {"type": "bitmap", "filename": BUMPS, "raw": True}, "bsdf": nested}
+    return {
+        "type": "bumpmap",
+        "scale": 0.2,
+        "height": {"type": "bitmap", "filename": BUMPS, "raw": True},
+        "bsdf": nested,
+    }
 
 
 def normals(nested: dict) -> dict:
@@ -97,8 +102,13 @@ DIFFUSE = {"type": "diffuse", "reflectance": rgb(0.2, 0.5, 0.7)}
 ROUGH_PLASTIC = {"type": "roughplastic", "alpha": 0.1}
 ROUGH_CONDUCTOR = {"type": "roughconductor", "material": "Cu", "alpha": 0.2}
 ROUGH_GLASS = {"type": "roughdielectric", "alpha": 0.2, "int_ior": 1.5, "ext_ior": 1.0}
-OUR_PHONG = {"type": "phong", "diffuse_reflectance": 0.3, "specular_reflectance": 0.2,
-             "exponent": 20, "reflectivity": 0.4}
+OUR_PHONG = {
+    "type": "phong",
+    "diffuse_reflectance": 0.3,
+    "specular_reflectance": 0.2,
+    "exponent": 20,
+    "reflectivity": 0.4,
+}
 
 CASES = {
     "dielectric": GLASS,
@@ -172,6 +182,7 @@ def case_params(names, defects=None):
 
 # ---- Sampling and asking, vectorised over the angles -----------------------------------------
 
+
 def interaction(per_angle: int):
     """A flat surface (n = +z, uv (0.37, 0.61), dp/du = x, dp/dv = y), seen from each of ANGLES
     (in the x-z plane), ``per_angle`` lanes each."""
@@ -180,8 +191,9 @@ def interaction(per_angle: int):
 
     theta = np.radians(np.repeat(np.asarray(ANGLES), per_angle))
     si = dr.zeros(mi.SurfaceInteraction3f, theta.size)
-    si.wi = mi.Vector3f(np.sin(theta).astype(np.float32), np.zeros(theta.size, np.float32),
-                        np.cos(theta).astype(np.float32))
+    si.wi = mi.Vector3f(
+        np.sin(theta).astype(np.float32), np.zeros(theta.size, np.float32), np.cos(theta).astype(np.float32)
+    )
     si.p = mi.Point3f(0.0, 0.0, 0.0)
     si.n = mi.Normal3f(0.0, 0.0, 1.0)
     si.sh_frame = mi.Frame3f(si.n)
@@ -246,8 +258,7 @@ def sampled(name: str, mode: str, d: dict | None = None) -> dict:
         took = by_angle(lanes(bs.pdf, width), N) > 0
         wo = by_angle(lanes(si.to_world(bs.wo), width, 3), N)
         result = {}
-        for lobe, flag in zip(LOBES, (mi.BSDFFlags.DeltaReflection, mi.BSDFFlags.DeltaTransmission,
-                                      mi.BSDFFlags.Null)):
+        for lobe, flag in zip(LOBES, (mi.BSDFFlags.DeltaReflection, mi.BSDFFlags.DeltaTransmission, mi.BSDFFlags.Null)):
             here = took & ((kind & np.uint32(int(flag))) != 0)
             x = np.where(here[..., None], weight, 0.0)
             carried = here & (weight > 0).any(axis=-1)  # lanes whose direction counts
@@ -258,19 +269,23 @@ def sampled(name: str, mode: str, d: dict | None = None) -> dict:
 
 def asked(name: str, mode: str, d: dict | None = None):
     """stock_response of the BSDF at one lane an angle, as numpy: {field: (angles, ...)}."""
-    import mitsuba as mi
-
     from whitted.bsdfs.response import stock_response
+
+    import mitsuba as mi
 
     key = (name, mode)
     if key not in _ASKED:
         bsdf, width = load(name, d), len(ANGLES)
         r = stock_response(bsdf, interaction(1), True, getattr(mi.TransportMode, mode))
         _ASKED[key] = {
-            "reflect": lanes(r.reflect_weight, width, 3), "refract": lanes(r.refract_weight, width, 3),
-            "pass": lanes(r.pass_weight, width, 3), "reflect_dir": lanes(r.reflect_dir, width, 3),
-            "refract_dir": lanes(r.refract_dir, width, 3), "albedo": lanes(r.albedo, width, 3),
-            "shaded": lanes(r.shaded, width) > 0}
+            "reflect": lanes(r.reflect_weight, width, 3),
+            "refract": lanes(r.refract_weight, width, 3),
+            "pass": lanes(r.pass_weight, width, 3),
+            "reflect_dir": lanes(r.reflect_dir, width, 3),
+            "refract_dir": lanes(r.refract_dir, width, 3),
+            "albedo": lanes(r.albedo, width, 3),
+            "shaded": lanes(r.shaded, width) > 0,
+        }
     return _ASKED[key]
 
 
@@ -284,12 +299,16 @@ def mismatches(expected, mean, error, side: str, label: str) -> list[str]:
     expected, mean, error = expected[rows], mean[rows], error[rows]
     bound = SIGMAS * error + SLACK * np.maximum(1.0, np.abs(expected))
     bad = np.abs(mean - expected) > bound
-    return [f"{label} at {SIDES[side][i]:g} deg: asked {np.round(expected[i], 5)}, sampled "
-            f"{np.round(mean[i], 5)} +- {np.round(error[i], 5)}"
-            for i in range(len(SIDES[side])) if bad[i].any()]
+    return [
+        f"{label} at {SIDES[side][i]:g} deg: asked {np.round(expected[i], 5)}, sampled "
+        f"{np.round(mean[i], 5)} +- {np.round(error[i], 5)}"
+        for i in range(len(SIDES[side]))
+        if bad[i].any()
+    ]
 
 
 # ---- 1. The branch weights are the expectation of the BSDF's own sample() ----------------------
+
 
 @pytest.mark.parametrize("name,side,mode", case_params(CASES))
 def test_branch_weights_are_the_expectation_of_the_bsdfs_own_sample(name, side, mode, llvm):
@@ -307,15 +326,20 @@ def test_branch_directions_are_the_directions_the_bsdf_samples(name, side, mode,
     rows, wi = side_rows(side), np.asarray(ANGLES)
     straight_on = -np.stack([np.sin(np.radians(wi)), 0 * wi, np.cos(np.radians(wi))], axis=-1)
     problems = []
-    for lobe, direction in (("reflect", answer["reflect_dir"]), ("refract", answer["refract_dir"]),
-                            ("pass", straight_on)):
+    for lobe, direction in (
+        ("reflect", answer["reflect_dir"]),
+        ("refract", answer["refract_dir"]),
+        ("pass", straight_on),
+    ):
         _, _, wo, took = measured[lobe]
         for i in range(*rows.indices(len(ANGLES))):
             if took[i].any():
                 error = float(np.abs(wo[i][took[i]] - direction[i]).max())
                 if error > DIRECTION_TOL:
-                    problems.append(f"{lobe} at {ANGLES[i]:g} deg: asked {np.round(direction[i], 5)}, "
-                                    f"sampled up to {error:.2g} away")
+                    problems.append(
+                        f"{lobe} at {ANGLES[i]:g} deg: asked {np.round(direction[i], 5)}, "
+                        f"sampled up to {error:.2g} away"
+                    )
     assert not problems, f"{name} ({mode}): " + "; ".join(problems)
 
 
@@ -338,6 +362,7 @@ def test_radiance_mode_refraction_carries_the_eta_squared_factor(llvm):
 
 
 # ---- 2. blendbsdf of a delta and a smooth lobe: the analytic mix -----------------------------
+
 
 def blend_dict(name: str) -> dict:
     a, b, w = BLENDS[name]
@@ -385,18 +410,32 @@ def test_blendbsdf_full_sample_misweights_a_delta_lobe_mixed_with_a_smooth_one(l
 
 # ---- 3. The local term is eval() -------------------------------------------------------------
 
-SMOOTH_CASES = ["plastic", "roughplastic", "roughconductor", "roughdielectric", "principled",
-                "principled_glass", "phong_ours", "twosided_plastic", "twosided_two_gold_plastic",
-                "blend_null_diffuse", "mask_plastic", "bumpmap_plastic", "normalmap_plastic",
-                "passthrough_plastic", "passthrough_roughplastic", "passthrough_phong"]
+SMOOTH_CASES = [
+    "plastic",
+    "roughplastic",
+    "roughconductor",
+    "roughdielectric",
+    "principled",
+    "principled_glass",
+    "phong_ours",
+    "twosided_plastic",
+    "twosided_two_gold_plastic",
+    "blend_null_diffuse",
+    "mask_plastic",
+    "bumpmap_plastic",
+    "normalmap_plastic",
+    "passthrough_plastic",
+    "passthrough_roughplastic",
+    "passthrough_phong",
+]
 DELTA_ONLY = [name for name in CASES if name not in SMOOTH_CASES]
 
 
 @pytest.mark.parametrize("name", DELTA_ONLY)
 def test_a_bsdf_with_only_delta_lobes_has_no_local_term(name, llvm):
-    import mitsuba as mi
-
     from whitted.bsdfs.response import SMOOTH
+
+    import mitsuba as mi
 
     assert not mi.has_flag(load(name).flags(), SMOOTH)
     for mode in MODES:
@@ -413,10 +452,10 @@ def test_a_bsdf_with_a_smooth_lobe_is_shaded_with_its_albedo(name, llvm):
     glossy lobe (a mask's times its opacity: Mitsuba's mask returns its nested BSDF's unscaled),
     and otherwise the directional albedo of its smooth lobes at wi: the mean weight of its own
     sample() restricted to them (N lanes), within GLOSSY_ALBEDO of the largest channel."""
+    from whitted.bsdfs.response import SMOOTH
+
     import drjit as dr
     import mitsuba as mi
-
-    from whitted.bsdfs.response import SMOOTH
 
     bsdf = load(name)
     glossy = mi.has_flag(bsdf.flags(), mi.BSDFFlags.Glossy)
@@ -436,7 +475,12 @@ def test_a_bsdf_with_a_smooth_lobe_is_shaded_with_its_albedo(name, llvm):
         weights = lanes(dr.select(sample.pdf > 0, weight, 0.0), dr.width(si.wi), 3)
         albedo = weights.reshape(len(ANGLES), N, 3).mean(axis=1)
         scale = max(albedo.max(), 1e-3)
-        assert np.all(np.abs(answer["albedo"] - albedo) <= GLOSSY_ALBEDO * scale), (name, mode, answer["albedo"], albedo)
+        assert np.all(np.abs(answer["albedo"] - albedo) <= GLOSSY_ALBEDO * scale), (
+            name,
+            mode,
+            answer["albedo"],
+            albedo,
+        )
     assert answer["albedo"].max() > 0.05  # not all 0: the comparisons above can fail
 
 
@@ -450,13 +494,17 @@ def test_the_ambient_albedo_is_a_reflectance_at_most_one(name, llvm):
 
 
 def test_a_bumpmap_around_a_mask_is_refused_in_one_line(tmp_path, llvm):
-    from whitted.errors import WhittedError
     from whitted import load_file
+    from whitted.errors import WhittedError
 
-    bsdf = (f'<bsdf type="bumpmap"><float name="scale" value="0.2"/><texture type="bitmap" name="height">'
-            f'<string name="filename" value="{BUMPS}"/><boolean name="raw" value="true"/></texture>'
-            f'<bsdf type="mask"><bsdf type="conductor"/></bsdf></bsdf>')
-    path = write_scene(tmp_path, scene_xml(f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{bsdf}</shape>'))
+    bsdf = (
+        f'<bsdf type="bumpmap"><float name="scale" value="0.2"/><texture type="bitmap" name="height">'
+        f'<string name="filename" value="{BUMPS}"/><boolean name="raw" value="true"/></texture>'
+        f'<bsdf type="mask"><bsdf type="conductor"/></bsdf></bsdf>'
+    )
+    path = write_scene(
+        tmp_path, scene_xml(f'<shape type="sphere"><point name="center" x="0" y="0" z="-3"/>{bsdf}</shape>')
+    )
     with pytest.raises(WhittedError) as refusal:
         load_file(path)
     message = str(refusal.value)
@@ -472,10 +520,10 @@ def light_directions():
 
 @pytest.mark.parametrize("name", SMOOTH_CASES + ["conductor_gold", "dielectric"])
 def test_the_local_term_is_the_bsdfs_eval(name, llvm):
+    from whitted.bsdfs.response import local_eval_of
+
     import drjit as dr
     import mitsuba as mi
-
-    from whitted.bsdfs.response import local_eval_of
 
     bsdf = load(name)
     lights = light_directions()
@@ -504,18 +552,25 @@ def test_a_rough_glass_pane_lit_from_behind_renders_eval_and_casts_no_secondary_
     """Through the integrator: the camera at z = 2 sees a rough-glass pane (z = 0, alpha 0.5) lit by
     a point light behind it at (0.1, 0.05, -1): the centre pixel is eval(wi = +z, wo toward the light) x I / d^2
     (Mitsuba's units, max_depth 6, no ambient), and no reflected or refracted ray is cast."""
+    from whitted.render import render_file
+
     import drjit as dr
     import mitsuba as mi
 
-    from whitted.render import render_file
-
-    body = f"""
+    body = """
     <emitter type="point"><point name="position" x="0.1" y="0.05" z="-1"/><rgb name="intensity" value="5"/></emitter>
     <shape type="rectangle"><transform name="to_world"><scale value="3"/></transform>
         <bsdf type="roughdielectric"><float name="alpha" value="0.5"/><float name="int_ior" value="1.5"/>
             <float name="ext_ior" value="1"/></bsdf></shape>"""
-    xml = scene_xml(body, integrator='<string name="units" value="mitsuba"/>', width=1, height=1,
-                    fov=1.0, origin="0, 0, 2", target="0, 0, 0")
+    xml = scene_xml(
+        body,
+        integrator='<string name="units" value="mitsuba"/>',
+        width=1,
+        height=1,
+        fov=1.0,
+        origin="0, 0, 2",
+        target="0, 0, 0",
+    )
     path = write_scene(tmp_path, xml)
     image, stats = render_file(path)
     light = np.array([0.1, 0.05, -1.0])
@@ -525,8 +580,7 @@ def test_a_rough_glass_pane_lit_from_behind_renders_eval_and_casts_no_secondary_
     si.sh_frame = mi.Frame3f(si.n)
     wo = light / math.sqrt(d2)
     pane = load("rough_pane", ROUGH_GLASS | {"alpha": 0.5})
-    value = np.asarray(pane.eval(mi.BSDFContext(), si, mi.Vector3f(*map(float, wo))),
-                       dtype=np.float64).ravel()
+    value = np.asarray(pane.eval(mi.BSDFContext(), si, mi.Vector3f(*map(float, wo))), dtype=np.float64).ravel()
     expected = value * 5.0 / d2
     assert expected.min() > 0.01  # transmitted light from behind: a real local term
     # float32 hit point and shadow-ray direction at a 1-degree, 1-pixel camera: 1e-5 relative

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-ANGLES = (0, 45, 80, 89, 135)             # incident angle from the normal; 135: the back side
+ANGLES = (0, 45, 80, 89, 135)  # incident angle from the normal; 135: the back side
 EXPONENTS = (1, 20, 1000)
 MIXES = ((0.5, 0.5, 0.0), (0.9, 0.1, 0.0), (0.1, 0.8, 0.1), (0.3, 0.3, 0.4))  # kd, ks, reflectivity
 PHONG_CASES = [(a, e, m) for a in ANGLES for e in EXPONENTS for m in MIXES]
@@ -60,8 +60,7 @@ def adapter(bsdf, wi):
 
     def sample(u):
         bs, weight = bsdf.sample(mi.BSDFContext(), interaction(dr.width(u)), u[0], mi.Point2f(u[1], u[2]))
-        delta = (mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta)
-                 | mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null))
+        delta = mi.has_flag(bs.sampled_type, mi.BSDFFlags.Delta) | mi.has_flag(bs.sampled_type, mi.BSDFFlags.Null)
         return to_equator(bs.wo), dr.select(dr.all(weight == 0) | delta, 0.0, 1.0)
 
     def pdf(wo):
@@ -75,8 +74,9 @@ def chi2(bsdf, angle: float, seed: int = 0):
     from mitsuba.chi2 import ChiSquareTest, SphericalDomain
 
     sample, pdf = adapter(bsdf, incident(angle))
-    test = ChiSquareTest(SphericalDomain(), sample, pdf, sample_dim=3, sample_count=1_000_000,
-                         res=101, ires=8, seed=seed)
+    test = ChiSquareTest(
+        SphericalDomain(), sample, pdf, sample_dim=3, sample_count=1_000_000, res=101, ires=8, seed=seed
+    )
     accepted = test.run(SIGNIFICANCE, test_count=TEST_COUNT, quiet=True)
     return accepted, test.p_value, test.messages
 
@@ -84,8 +84,15 @@ def chi2(bsdf, angle: float, seed: int = 0):
 def phong(kd, ks, reflectivity, exponent, kind="phong"):
     import mitsuba as mi
 
-    return mi.load_dict({"type": kind, "diffuse_reflectance": kd, "specular_reflectance": ks,
-                         "reflectivity": reflectivity, "exponent": exponent})
+    return mi.load_dict(
+        {
+            "type": kind,
+            "diffuse_reflectance": kd,
+            "specular_reflectance": ks,
+            "reflectivity": reflectivity,
+            "exponent": exponent,
+        }
+    )
 
 
 @pytest.mark.parametrize("angle,exponent,mix", PHONG_CASES)
@@ -98,8 +105,11 @@ def test_phong_samples_the_density_its_pdf_gives(angle, exponent, mix, llvm):
 def test_passthrough_samples_the_density_its_pdf_gives(angle, nested, llvm):
     import mitsuba as mi
 
-    inner = {"type": "phong", "diffuse_reflectance": 0.4, "specular_reflectance": 0.4,
-             "exponent": 30, "reflectivity": 0.2} if nested == "phong" else {"type": "diffuse"}
+    inner = (
+        {"type": "phong", "diffuse_reflectance": 0.4, "specular_reflectance": 0.4, "exponent": 30, "reflectivity": 0.2}
+        if nested == "phong"
+        else {"type": "diffuse"}
+    )
     bsdf = mi.load_dict({"type": "passthrough", "transmittance": [0.2, 0.6, 0.4], "bsdf": inner})
     accepted, p_value, messages = chi2(bsdf, angle)
     assert accepted, f"p = {p_value:.3g}: {messages}"
@@ -118,8 +128,9 @@ def sampled_albedo(bsdf, angle: float) -> tuple[np.ndarray, np.ndarray]:
     rng = mi.PCG32(FURNACE_SAMPLES)
     si = dr.zeros(mi.SurfaceInteraction3f, FURNACE_SAMPLES)
     si.wi = incident(angle)
-    _, weight = bsdf.sample(mi.BSDFContext(), si, rng.next_float32(),
-                            mi.Point2f(rng.next_float32(), rng.next_float32()))
+    _, weight = bsdf.sample(
+        mi.BSDFContext(), si, rng.next_float32(), mi.Point2f(rng.next_float32(), rng.next_float32())
+    )
     weight = np.array(weight, dtype=np.float64)  # (3, N)
     return weight.mean(axis=1), weight.std(axis=1) / math.sqrt(FURNACE_SAMPLES)
 
@@ -135,8 +146,8 @@ def integrated_albedo(bsdf, angle: float, mirror: float, side: int = 2048) -> np
 
     s, v = np.meshgrid((np.arange(side) + 0.5) / side, (np.arange(side) + 0.5) / side)
     s, phi = s.ravel(), 2 * np.pi * v.ravel()
-    cos_a = 1 - 2 * s ** 2
-    sin_a = np.sqrt(np.maximum(0.0, 1 - cos_a ** 2))
+    cos_a = 1 - 2 * s**2
+    sin_a = np.sqrt(np.maximum(0.0, 1 - cos_a**2))
     wi = incident(angle)
     frame = mi.Frame3f(mi.Vector3f(-wi.x, -wi.y, wi.z))  # the mirror direction, either side
     wo = frame.to_world(mi.Vector3f(sin_a * np.cos(phi), sin_a * np.sin(phi), cos_a))
@@ -146,8 +157,12 @@ def integrated_albedo(bsdf, angle: float, mirror: float, side: int = 2048) -> np
     return (value * 4 * s).sum(axis=1) * (1.0 / side) * (2 * np.pi / side) + mirror
 
 
-FURNACE_CASES = [(a, e, m) for a in (0, 45, 80) for e in (1, 20, 1000)
-                 for m in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.5, 0.5, 0.0), (0.2, 0.3, 0.5))]
+FURNACE_CASES = [
+    (a, e, m)
+    for a in (0, 45, 80)
+    for e in (1, 20, 1000)
+    for m in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.5, 0.5, 0.0), (0.2, 0.3, 0.5))
+]
 
 
 @pytest.mark.parametrize("angle,exponent,mix", FURNACE_CASES)
@@ -172,18 +187,18 @@ def test_furnace_albedo_of_the_brief_materials_is_scaled_to_one(llvm):
 
 # ---- The same tests catch a pdf that is not the sampled density ---------------------------------
 
+
 @pytest.fixture
 def wrong_bsdfs(llvm):
     """Copies of phong and passthrough whose pdf is deliberately wrong, registered under new names."""
+    from whitted.plugin.classes import plugin_class
+
     import drjit as dr
     import mitsuba as mi
 
-    from whitted.plugin.classes import plugin_class
-
     class PhongWithTheLobesNormalisation(plugin_class("phong")):
         def glossy_pdf(self, cos_alpha):  # (e + 2) / 2pi: the BRDF's constant, not the warp's
-            return (self.exponent + 2.0) * dr.inv_two_pi * dr.power(dr.maximum(cos_alpha, 0.0),
-                                                                     self.exponent)
+            return (self.exponent + 2.0) * dr.inv_two_pi * dr.power(dr.maximum(cos_alpha, 0.0), self.exponent)
 
     class PassthroughWithoutTheNullShare(plugin_class("passthrough")):
         def pdf(self, ctx, si, wo, active=True):  # forgets the (1 - p_null) factor
@@ -223,8 +238,11 @@ def test_phong_flags_follow_its_parameters(llvm):
 
     def lobes(**values):
         bsdf = mi.load_dict({"type": "phong", **values})
-        return {flag for flag in (F.DiffuseReflection, F.GlossyReflection, F.DeltaReflection)
-                if mi.has_flag(bsdf.flags(), flag)}
+        return {
+            flag
+            for flag in (F.DiffuseReflection, F.GlossyReflection, F.DeltaReflection)
+            if mi.has_flag(bsdf.flags(), flag)
+        }
 
     assert lobes() == {F.DiffuseReflection, F.GlossyReflection}
     assert lobes(specular_reflectance=0.0) == {F.DiffuseReflection}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+
 import numpy as np
 import pytest
 
@@ -10,10 +11,10 @@ from conftest import render, scene_xml, write_scene
 
 
 def _glass_response(angle_deg: float, inside: bool, ior: float = 1.5, kind: str = "dielectric"):
+    from whitted.bsdfs.response import stock_response
+
     import drjit as dr
     import mitsuba as mi
-
-    from whitted.bsdfs.response import stock_response
 
     bsdf = mi.load_dict({"type": kind, "int_ior": ior, "ext_ior": 1.0})
     si = dr.zeros(mi.SurfaceInteraction3f)
@@ -61,10 +62,10 @@ def test_glass_sphere_head_on_passes_96_percent_twice(tmp_path, llvm):
     # depth 3; the outer reflection leaves the scene (background 0). Inside, the back reflects 0.04
     # to the front, which reflects 0.04 of it back out through the back: the wall at depth 5. The
     # next round trip would reach the wall at depth 7 > max_depth 6.
-    expected = 0.96 ** 2 * (1 + 0.04 ** 2) * np.array([0.2, 0.4, 0.6])
+    expected = 0.96**2 * (1 + 0.04**2) * np.array([0.2, 0.4, 0.6])
     assert np.allclose(image[4, 4], expected, rtol=1e-5, atol=0)
     image, _ = render(path, max_depth=4)  # the inner round trip is cut
-    assert np.allclose(image[4, 4], 0.96 ** 2 * np.array([0.2, 0.4, 0.6]), rtol=1e-5, atol=0)
+    assert np.allclose(image[4, 4], 0.96**2 * np.array([0.2, 0.4, 0.6]), rtol=1e-5, atol=0)
     assert scene.integrator().ray_counts()["refracted"] > 0
 
 
@@ -78,13 +79,29 @@ def test_thin_glass_sheet_passes_one_minus_its_two_sided_reflectance(tmp_path, l
 
 
 def test_dielectric_of_equal_iors_renders_as_passthrough_of_transmittance_one(tmp_path, llvm):
-    lit_room = BACK_WALL + """<emitter type="point"><point name="position" x="3" y="6" z="0"/></emitter>
+    lit_room = (
+        BACK_WALL
+        + """<emitter type="point"><point name="position" x="3" y="6" z="0"/></emitter>
         <shape type="sphere"><point name="center" x="0" y="0" z="-10"/><float name="radius" value="3"/>{bsdf}</shape>"""
-    same_index = '<bsdf type="dielectric"><float name="int_ior" value="1.33"/><float name="ext_ior" value="1.33"/></bsdf>'
+    )
+    same_index = (
+        '<bsdf type="dielectric"><float name="int_ior" value="1.33"/><float name="ext_ior" value="1.33"/></bsdf>'
+    )
     clear = '<bsdf type="passthrough"><rgb name="transmittance" value="1"/></bsdf>'
     glass, _ = render(write_scene(tmp_path, scene_xml(lit_room.format(bsdf=same_index), width=33, height=33), "g.xml"))
     passing, _ = render(write_scene(tmp_path, scene_xml(lit_room.format(bsdf=clear), width=33, height=33), "p.xml"))
     assert np.abs(glass - passing).max() < 1e-5
-    nothing, _ = render(write_scene(tmp_path, scene_xml(lit_room.format(bsdf=clear).replace(
-        '<float name="radius" value="3"/>', '<float name="radius" value="0.001"/>'), width=33, height=33), "n.xml"))
+    nothing, _ = render(
+        write_scene(
+            tmp_path,
+            scene_xml(
+                lit_room.format(bsdf=clear).replace(
+                    '<float name="radius" value="3"/>', '<float name="radius" value="0.001"/>'
+                ),
+                width=33,
+                height=33,
+            ),
+            "n.xml",
+        )
+    )
     assert np.abs(glass - nothing).max() < 1e-5  # and both look as if the sphere were not there

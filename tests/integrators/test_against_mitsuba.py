@@ -64,14 +64,15 @@ MITSUBA_SCENES = SCENES / "mitsuba"
 CORNELL_BOX = MITSUBA_SCENES / "cornell_box.xml"
 CORNELL_SPHERES = MITSUBA_SCENES / "cornell_spheres.xml"
 MATERIALS = MITSUBA_SCENES / "materials.xml"
-SEEDS = 16          # independent renders per integrator, for the standard errors
-IMAGE_Z = 4.0       # |mean difference| / standard error, whole image
-BLOCK_Z = 5.0       # the same per 4 x 4 block and channel
+SEEDS = 16  # independent renders per integrator, for the standard errors
+IMAGE_Z = 4.0  # |mean difference| / standard error, whole image
+BLOCK_Z = 5.0  # the same per 4 x 4 block and channel
 BLOCK = 4
 FLOAT_ERROR = 1e-5  # relative: float32 rounding, the floor of a standard error
 
 
 # ---- Helpers -------------------------------------------------------------------------------------
+
 
 def whitted(**settings):
     import mitsuba as mi
@@ -89,8 +90,12 @@ def renders(scene, integrator, spp: int, first_seed: int, count: int = SEEDS) ->
     """(count, H, W, 3) float64: ``count`` renders at seeds first_seed, first_seed + 1, ..."""
     import mitsuba as mi
 
-    return np.array([np.array(mi.render(scene, integrator=integrator, seed=first_seed + k, spp=spp),
-                              dtype=np.float64)[..., :3] for k in range(count)])
+    return np.array(
+        [
+            np.array(mi.render(scene, integrator=integrator, seed=first_seed + k, spp=spp), dtype=np.float64)[..., :3]
+            for k in range(count)
+        ]
+    )
 
 
 def blocks(stack: np.ndarray, size: int = BLOCK) -> np.ndarray:
@@ -103,8 +108,11 @@ def welch_z(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(mean a - mean b) / its standard error, over the first axis (independent renders). Where
     neither varies (a lamp seen in a mirror is the same at every seed) the error is float32's
     rounding: FLOAT_ERROR of the value, so that a difference of rounding is not a difference."""
-    se = np.sqrt(a.var(axis=0, ddof=1) / len(a) + b.var(axis=0, ddof=1) / len(b)
-                 + np.square(FLOAT_ERROR * np.abs(a.mean(axis=0))))
+    se = np.sqrt(
+        a.var(axis=0, ddof=1) / len(a)
+        + b.var(axis=0, ddof=1) / len(b)
+        + np.square(FLOAT_ERROR * np.abs(a.mean(axis=0)))
+    )
     return (a.mean(axis=0) - b.mean(axis=0)) / np.maximum(se, 1e-300)
 
 
@@ -114,9 +122,11 @@ def assert_equal_in_expectation(name: str, ours: np.ndarray, theirs: np.ndarray)
     worst = float(np.abs(block_z).max())
     if abs(image_z) > IMAGE_Z or worst > BLOCK_Z:
         folder = save_failure(name, whitted=ours.mean(axis=0), mitsuba=theirs.mean(axis=0))
-        pytest.fail(f"{name}: image z = {image_z:.2f} (bound {IMAGE_Z}), worst block z = {worst:.2f} "
-                    f"(bound {BLOCK_Z}) at {np.unravel_index(np.abs(block_z).argmax(), block_z.shape)}; "
-                    f"means saved in {folder}")
+        pytest.fail(
+            f"{name}: image z = {image_z:.2f} (bound {IMAGE_Z}), worst block z = {worst:.2f} "
+            f"(bound {BLOCK_Z}) at {np.unravel_index(np.abs(block_z).argmax(), block_z.shape)}; "
+            f"means saved in {folder}"
+        )
 
 
 def cornell_box_dict(size: int, spp: int) -> dict:
@@ -159,6 +169,7 @@ def load(path: Path, **values):
 
 # ---- The scene file is Mitsuba's Cornell box -----------------------------------------------------
 
+
 def test_cornell_box_xml_renders_under_path_exactly_as_mitsubas_cornell_box_dict(llvm):
     import mitsuba as mi
 
@@ -174,21 +185,23 @@ def test_cornell_box_xml_renders_under_path_exactly_as_mitsubas_cornell_box_dict
 
 # ---- At max_depth 1: direct with emitter sampling only ------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def cornell_box_direct():
     """(whitted, direct): 16 renders each of mi.cornell_box() at 32 x 32, 64 spp, max_depth 1."""
-    import mitsuba as mi
-
     import whitted as package
+
+    import mitsuba as mi
 
     package.register("llvm_ad_rgb")
     scene = mi.load_dict(cornell_box_dict(32, 64), parallel=False)
-    return (renders(scene, whitted(max_depth=1, shadow_mode="opaque", emitter_samples=4), 64, 0),
-            renders(scene, stock("direct", emitter_samples=4, bsdf_samples=0), 64, 1000))
+    return (
+        renders(scene, whitted(max_depth=1, shadow_mode="opaque", emitter_samples=4), 64, 0),
+        renders(scene, stock("direct", emitter_samples=4, bsdf_samples=0), 64, 1000),
+    )
 
 
-def test_whitted_at_depth_1_equals_direct_with_emitter_sampling_on_mitsubas_cornell_box(
-        cornell_box_direct):
+def test_whitted_at_depth_1_equals_direct_with_emitter_sampling_on_mitsubas_cornell_box(cornell_box_direct):
     ours, theirs = cornell_box_direct
     assert ours.mean() > 0.05
     assert_equal_in_expectation("against_direct_cornell_box", ours, theirs)
@@ -216,9 +229,13 @@ def test_whitted_at_depth_1_equals_direct_exactly_under_delta_lights(tmp_path, l
     theirs = stock("direct", emitter_samples=1, bsdf_samples=0)
     scene = load(materials_variant(tmp_path, lights, deterministic=True), width=96, height=36, spp=1)
     image = np.array(mi.render(scene, integrator=ours), dtype=np.float64)
-    reference = sum(np.array(mi.render(load(materials_variant(tmp_path, (light,), True), width=96,
-                                            height=36, spp=1), integrator=theirs), dtype=np.float64)
-                    for light in lights)
+    reference = sum(
+        np.array(
+            mi.render(load(materials_variant(tmp_path, (light,), True), width=96, height=36, spp=1), integrator=theirs),
+            dtype=np.float64,
+        )
+        for light in lights
+    )
     assert (image > 0).mean() > 0.1  # the spheres and the floor are lit (the spot: its cone)
     np.testing.assert_allclose(image, reference, rtol=1e-5, atol=1e-6)
 
@@ -270,9 +287,10 @@ def mirror_renders(scene, whitted_depth: int, path_depth: int):
     deterministic."""
     import mitsuba as mi
 
-    return (np.array(mi.render(scene, integrator=whitted(max_depth=whitted_depth)), dtype=np.float64),
-            np.array(mi.render(scene, integrator=stock("path", max_depth=path_depth, rr_depth=100)),
-                     dtype=np.float64))
+    return (
+        np.array(mi.render(scene, integrator=whitted(max_depth=whitted_depth)), dtype=np.float64),
+        np.array(mi.render(scene, integrator=stock("path", max_depth=path_depth, rr_depth=100)), dtype=np.float64),
+    )
 
 
 @pytest.mark.parametrize("depth", [2, 3])
@@ -286,8 +304,7 @@ def test_whitted_equals_path_exactly_on_a_lamp_seen_only_in_mirrors(tmp_path, de
     np.testing.assert_allclose(ours, theirs, rtol=1e-5, atol=1e-6)
 
 
-def test_whitted_with_mitsubas_ray_offset_equals_path_on_mirror_chains_of_any_length(tmp_path, monkeypatch,
-                                                                                      llvm):
+def test_whitted_with_mitsubas_ray_offset_equals_path_on_mirror_chains_of_any_length(tmp_path, monkeypatch, llvm):
     """A secondary ray of whitted starts 8.9e-5 (max|p| + 1e-3 x the scene's extent) off its
     surface, one of Mitsuba's 8.9e-5 (max|p| + 1). With the floor set to Mitsuba's 1, whitted at
     D = 8 is path at M = 8 on the mirror scene (measured: equal to the last bit)."""
@@ -358,34 +375,43 @@ def test_whitteds_tinted_shadows_are_volpaths_through_the_holes_of_a_mask(tmp_pa
 
 def albedo_walls(eps: float) -> str:
     """A point light over a floor and two walls of diffuse albedo eps, with a mirror sphere."""
-    walls = "".join(f"""<shape type="rectangle"><transform name="to_world">{steps}</transform>
+    walls = "".join(
+        f"""<shape type="rectangle"><transform name="to_world">{steps}</transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="{eps}, {eps * 0.8}, {eps * 0.6}"/></bsdf></shape>"""
-                    for steps in ('<scale value="4"/><rotate x="1" angle="-90"/><translate y="-1" z="-4"/>',
-                                  '<scale value="4"/><translate z="-7"/>',
-                                  '<scale value="4"/><rotate y="1" angle="90"/><translate x="-2.5" z="-4"/>'))
-    return walls + """<shape type="sphere">
+        for steps in (
+            '<scale value="4"/><rotate x="1" angle="-90"/><translate y="-1" z="-4"/>',
+            '<scale value="4"/><translate z="-7"/>',
+            '<scale value="4"/><rotate y="1" angle="90"/><translate x="-2.5" z="-4"/>',
+        )
+    )
+    return (
+        walls
+        + """<shape type="sphere">
         <point name="center" x="0.6" y="-0.3" z="-4.5"/><float name="radius" value="0.7"/><bsdf type="conductor"/>
     </shape>
     <emitter type="point"><point name="position" x="1" y="1.5" z="-3"/><rgb name="intensity" value="20"/></emitter>"""
+    )
 
 
 @pytest.fixture(scope="module")
 def eps_renders(tmp_path_factory):
     """{eps: (whitted, path)} on the albedo-eps scene, same seed, 16 spp without jitter, 32 x 32:
     whitted D = 4, path M = 5 (both light the 4th hit), rr_depth 100."""
-    import mitsuba as mi
-
     import whitted as package
+
+    import mitsuba as mi
 
     package.register("llvm_ad_rgb")
     folder = tmp_path_factory.mktemp("eps")
     images = {}
     for eps in (0.05, 0.025):
-        scene = load(write_scene(folder, scene_xml(albedo_walls(eps), width=32, height=32, spp=16, fov=50),
-                                 f"eps_{eps}.xml"))
-        images[eps] = tuple(np.array(mi.render(scene, integrator=integrator, seed=7), dtype=np.float64)
-                            for integrator in (whitted(max_depth=4),
-                                               stock("path", max_depth=5, rr_depth=100)))
+        scene = load(
+            write_scene(folder, scene_xml(albedo_walls(eps), width=32, height=32, spp=16, fov=50), f"eps_{eps}.xml")
+        )
+        images[eps] = tuple(
+            np.array(mi.render(scene, integrator=integrator, seed=7), dtype=np.float64)
+            for integrator in (whitted(max_depth=4), stock("path", max_depth=5, rr_depth=100))
+        )
     return images
 
 
@@ -408,6 +434,7 @@ def test_path_minus_whitted_scales_as_albedo_squared(eps_renders):
 
 # ---- The Cornell box with Whitted's spheres: path adds, never takes away ---------------------------
 
+
 def test_path_adds_light_to_whitted_on_the_cornell_box_with_a_mirror_and_a_glass_sphere(llvm):
     """path at M = 9 covers every path of whitted at D = 8; what it adds (the light between the
     walls, the caustic under the glass sphere) is positive: every 4 x 4 block of path - whitted
@@ -418,6 +445,5 @@ def test_path_adds_light_to_whitted_on_the_cornell_box_with_a_mirror_and_a_glass
     block_z = welch_z(blocks(theirs), blocks(ours))
     image_z = float(welch_z(theirs.mean(axis=(1, 2, 3)), ours.mean(axis=(1, 2, 3))))
     if block_z.min() <= -5.0 or image_z <= 10.0:
-        folder = save_failure("against_path_cornell_spheres", whitted=ours.mean(axis=0),
-                              path=theirs.mean(axis=0))
+        folder = save_failure("against_path_cornell_spheres", whitted=ours.mean(axis=0), path=theirs.mean(axis=0))
         pytest.fail(f"worst block z {block_z.min():.2f}, image z {image_z:.1f}; means saved in {folder}")

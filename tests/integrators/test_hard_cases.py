@@ -27,20 +27,21 @@ import re
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from whitted.images.exr import encode_exr
 from whitted.images.textures import read_texture
 from whitted.render import render_file
 
+import numpy as np
+import pytest
+
 from conftest import ROOT, edited_copy
+
 HARD = ROOT / "scenes" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
-SIZE = 33          # the scenes' own default size; their comments name pixels at 33 x 33
+SIZE = 33  # the scenes' own default size; their comments name pixels at 33 x 33
 CENTRE = SIZE // 2
 LLVM, SCALAR = "llvm_ad_rgb", "scalar_rgb"
-AMBIENT = 0.2      # every hard case but tir_slab (ambient 1) uses the integrator's default 0.2
+AMBIENT = 0.2  # every hard case but tir_slab (ambient 1) uses the integrator's default 0.2
 
 # tir_slab has no light on purpose: the loader says so with a RuntimeWarning.
 pytestmark = pytest.mark.filterwarnings("ignore:.*the scene has no light:RuntimeWarning")
@@ -82,6 +83,7 @@ def shape_block(comment: str) -> str:
 
 
 # ---- The scene's camera and light, read from the file ------------------------------------------
+
 
 def numbers(text: str) -> np.ndarray:
     return np.array([float(v) for v in text.replace(",", " ").split()])
@@ -139,7 +141,7 @@ def sphere_t(o, d, centre, radius):
     f = o - np.asarray(centre, float)
     b = dot(f, d)
     closest = np.linalg.norm(f - b[..., None] * d, axis=-1)
-    disc = radius ** 2 - closest ** 2
+    disc = radius**2 - closest**2
     root = np.sqrt(np.maximum(disc, 0.0))
     near, far = -b - root, -b + root
     t = np.where(near > 0, near, far)
@@ -167,7 +169,7 @@ def phong(p, n_out, view_dir, kd, light, ks=0.0, exponent=1.0, ambient=AMBIENT, 
     n_dot_l = dot(n, l)
     r_dot_v = np.maximum(dot(2 * n_dot_l[..., None] * n - l, v), 0.0)
     with np.errstate(divide="ignore"):  # 0 ** tiny exponent
-        highlight = np.asarray(ks, float) * (r_dot_v ** exponent)[..., None]
+        highlight = np.asarray(ks, float) * (r_dot_v**exponent)[..., None]
     direct = kd * n_dot_l[..., None] + highlight
     lit = (n_dot_l > 0)[..., None]
     return ambient * kd + np.where(lit, np.asarray(visible, float) * direct, 0.0)
@@ -189,20 +191,22 @@ def worst(values, expected, mask=None):
 
 # ---- 0. The numpy camera used below is Mitsuba's -------------------------------------------------
 
+
 @pytest.mark.parametrize("name", ["cube_corner", "checker_boundaries", "tir_slab", "spheremap_pole"])
 def test_numpy_camera_is_mitsubas(name):
-    import drjit as dr
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
+
+    import drjit as dr
+    import mitsuba as mi
 
     whitted.register(LLVM)
     path = HARD / f"{name}.xml"
     sensor = load_file(path).sensors()[0]
     rows, cols = np.meshgrid(np.arange(SIZE), np.arange(SIZE), indexing="ij")
-    position = mi.Point2f(((cols.ravel() + 0.5) / SIZE).astype(np.float32),
-                          ((rows.ravel() + 0.5) / SIZE).astype(np.float32))
+    position = mi.Point2f(
+        ((cols.ravel() + 0.5) / SIZE).astype(np.float32), ((rows.ravel() + 0.5) / SIZE).astype(np.float32)
+    )
     ray, _ = sensor.sample_ray(0.0, 0.5, position, mi.Point2f(0.5))
     theirs = np.array(ray.d, dtype=np.float64).T.reshape(SIZE, SIZE, 3)
     origin, ours = camera_rays(path)
@@ -213,6 +217,7 @@ def test_numpy_camera_is_mitsubas(name):
 
 
 # ---- 1. Every hard case: finite everywhere, scalar_rgb = llvm_ad_rgb --------------------------
+
 
 def _pixels(*where):
     mask = np.zeros((SIZE, SIZE), dtype=bool)
@@ -254,7 +259,7 @@ AMBIGUOUS = {
     # radius-1e-6 sphere behind (llvm sees the red sphere, scalar the wall).
     "tiny_sphere": _pixels((CENTRE, CENTRE)),
 }
-VARIANT_TOL = 1e-4       # the issue's bound at a small size
+VARIANT_TOL = 1e-4  # the issue's bound at a small size
 HIGHLIGHT_REL_TOL = 5e-3  # phong_exponents' mirror pixel: 1e4 * 4 ulp(1) of r.v
 
 
@@ -270,8 +275,10 @@ def test_hard_case_is_finite_and_variants_agree(path):
         assert bad.sum() == 0, f"{path.stem}: {engine} has NaN/Inf at pixels {pixels_of(bad)}"
     excused = AMBIGUOUS.get(path.stem, np.zeros((SIZE, SIZE), dtype=bool))
     error, where = worst(fast, slow, ~excused)
-    assert error <= VARIANT_TOL, (f"{path.stem}: |scalar - llvm| = {error:.3g} at pixel {where} "
-                                  f"(llvm {fast[where]}, scalar {slow[where]}) > {VARIANT_TOL}")
+    assert error <= VARIANT_TOL, (
+        f"{path.stem}: |scalar - llvm| = {error:.3g} at pixel {where} "
+        f"(llvm {fast[where]}, scalar {slow[where]}) > {VARIANT_TOL}"
+    )
     if path.stem == "phong_exponents":
         rel = float(np.abs(fast[excused] - slow[excused]).max() / np.abs(slow[excused]).max())
         assert rel <= HIGHLIGHT_REL_TOL, f"phong_exponents highlight: relative {rel:.3g}"
@@ -280,6 +287,7 @@ def test_hard_case_is_finite_and_variants_agree(path):
 # ---- 2. Each hard case's own property ----------------------------------------------------------
 
 # -- parallel_mirrors: a binary tree of branches whose energy falls with depth --
+
 
 def depth_increments(path, engine=LLVM, depths=range(1, 9)) -> np.ndarray:
     """What each extra depth adds to the image's sum: sum(depth k) - sum(depth k - 1), k = 1 ..."""
@@ -315,9 +323,12 @@ def test_parallel_mirrors_each_extra_depth_adds_less_than_the_last(engine):
 def test_parallel_mirrors_check_fails_for_lossless_mirrors(tmp_path):
     # The test can fail: perfect mirrors (reflectivity 1, nothing passed through) lose nothing per
     # bounce, so the increments no longer shrink toward 0.
-    path = changed(tmp_path, "parallel_mirrors",
-                   (r'name="reflectivity" value="0\.[67]"', 'name="reflectivity" value="1"', 2),
-                   (r'name="transmittance" value="0\.3"', 'name="transmittance" value="0"', 1))
+    path = changed(
+        tmp_path,
+        "parallel_mirrors",
+        (r'name="reflectivity" value="0\.[67]"', 'name="reflectivity" value="1"', 2),
+        (r'name="transmittance" value="0\.3"', 'name="transmittance" value="0"', 1),
+    )
     problems = energy_falls(depth_increments(path))
     assert problems, "lossless mirrors passed the energy check"
 
@@ -360,8 +371,9 @@ def test_scale_1e_3_renders_as_scale_1(engine):
     small, base = image_of(scale_path("1e-3"), engine), image_of(scale_path("1"), engine)
     error, where = worst(small, base)
     big = int((np.abs(small - base).max(-1) > 0.01).sum())
-    assert error <= SCALE_TOL[engine], (f"scale_1e-3 differs from scale_1 by {error:.3g} at {where} "
-                                        f"({engine}; {big} pixels over 0.01)")
+    assert error <= SCALE_TOL[engine], (
+        f"scale_1e-3 differs from scale_1 by {error:.3g} at {where} ({engine}; {big} pixels over 0.01)"
+    )
 
 
 def open_floor(path: Path, factor: float):
@@ -395,19 +407,22 @@ def test_scaled_floor_is_lit_by_the_formula_without_shadow_acne(scale):
     assert mask.sum() > 300, f"scale_{scale}: only {mask.sum()} open floor pixels to check"
     error, where = worst(image, expected, mask)
     dark = int((mask & (np.abs(image - AMBIENT * 0.5).max(-1) < 1e-6)).sum())
-    assert error <= FLOOR_TOL, (f"scale_{scale}: open floor pixel {where} is {image[where]}, the formula "
-                                f"says {expected[where]} (|diff| {error:.3g}); {dark} pixels at ambient only")
+    assert error <= FLOOR_TOL, (
+        f"scale_{scale}: open floor pixel {where} is {image[where]}, the formula "
+        f"says {expected[where]} (|diff| {error:.3g}); {dark} pixels at ambient only"
+    )
 
 
 # -- tir_slab: looking up from inside glass; past the critical angle nothing is transmitted --
 
+
 def fresnel_leaving_glass(cos_i, ior=1.5):
     """Unpolarised Fresnel reflectance from glass (ior) into air; 1 past the critical angle."""
-    sin_t2 = ior ** 2 * (1 - cos_i ** 2)
+    sin_t2 = ior**2 * (1 - cos_i**2)
     cos_t = np.sqrt(np.maximum(0.0, 1 - sin_t2))
     rs = (ior * cos_i - cos_t) / (ior * cos_i + cos_t)
     rp = (cos_i - ior * cos_t) / (cos_i + ior * cos_t)
-    return np.where(sin_t2 >= 1, 1.0, (rs ** 2 + rp ** 2) / 2)
+    return np.where(sin_t2 >= 1, 1.0, (rs**2 + rp**2) / 2)
 
 
 def test_tir_slab_past_the_critical_angle_shows_only_the_reflected_branch():
@@ -415,7 +430,7 @@ def test_tir_slab_past_the_critical_angle_shows_only_the_reflected_branch():
     image, rays = rendered(path)
     _, d = camera_rays(path)
     cos_i = d[..., 1]  # the ceiling's normal is +y; every camera ray goes up into it
-    cos_critical = math.sqrt(1 - 1 / 1.5 ** 2)
+    cos_critical = math.sqrt(1 - 1 / 1.5**2)
     assert abs(math.degrees(math.acos(cos_i[CENTRE, CENTRE])) - math.degrees(math.asin(1 / 1.5))) < 1e-9
     tir = cos_i < cos_critical - 1e-6  # 1e-6: the centre pixel is on the critical angle itself
     escapes = cos_i > cos_critical + 1e-6
@@ -430,8 +445,9 @@ def test_tir_slab_past_the_critical_angle_shows_only_the_reflected_branch():
     # Below the critical angle, F from the Fresnel equations; F's slope grows without bound toward
     # the critical angle, where a float32 direction (~6e-8) moves it most: measured 1.3e-6. 2e-5.
     error, where = worst(image[..., 0], expected, escapes)
-    assert error <= 2e-5, (f"tir_slab: pixel {where} is {image[where][0]:.6f}, the Fresnel split says "
-                           f"{expected[where]:.6f}")
+    assert error <= 2e-5, (
+        f"tir_slab: pixel {where} is {image[where][0]:.6f}, the Fresnel split says {expected[where]:.6f}"
+    )
     # On the critical angle itself F = 1 (0.25; measured) or, a rounding inside it, F = 1 - O(sqrt(1e-7)).
     centre = image[CENTRE, CENTRE, 0]
     assert 0.25 - 1e-6 <= centre <= 0.3, f"tir_slab: the critical-angle pixel is {centre}"
@@ -456,8 +472,10 @@ def test_eta_one_glass_renders_as_the_scene_without_it(engine, tmp_path):
     glass, rays = rendered(HARD / "eta_one_glass.xml", engine)
     without, _ = rendered(changed(tmp_path, "eta_one_glass", (NO_GLASS, "", 1)), engine)
     error, where = worst(glass, without)
-    assert error <= ETA_ONE_TOL[engine], (f"eta_one_glass ({engine}): {error:.3g} at {where} from the "
-                                          f"scene without the glass: {glass[where]} vs {without[where]}")
+    assert error <= ETA_ONE_TOL[engine], (
+        f"eta_one_glass ({engine}): {error:.3g} at {where} from the "
+        f"scene without the glass: {glass[where]} vs {without[where]}"
+    )
     # ... and the glass is really crossed: refracted rays, no mirror branch (F = 0 spawns none).
     assert rays["refracted"] > 500 and rays["reflected"] == 0, rays
 
@@ -485,16 +503,24 @@ def test_camera_in_glass_sees_the_world_through_one_surface_head_on(tmp_path):
     path = HARD / "camera_in_glass.xml"
     no_glass = (shape_block("the glass sphere around the camera"), "", 1)
     ahead = image_of(changed(tmp_path, "camera_in_glass", no_glass, out="ahead.xml"))
-    behind = image_of(changed(tmp_path, "camera_in_glass", no_glass,
-                              (r'target="0\.3, 0\.4, -1"', 'target="0.3, 0.4, 1"', 1), out="behind.xml"))[::-1]
-    expected = ((1 - F0) * (1 + F0 ** 2 + F0 ** 4) * ahead
-                + (1 - F0) * (F0 + F0 ** 3) * behind)
+    behind = image_of(
+        changed(
+            tmp_path,
+            "camera_in_glass",
+            no_glass,
+            (r'target="0\.3, 0\.4, -1"', 'target="0.3, 0.4, 1"', 1),
+            out="behind.xml",
+        )
+    )[::-1]
+    expected = (1 - F0) * (1 + F0**2 + F0**4) * ahead + (1 - F0) * (F0 + F0**3) * behind
     image, rays = rendered(path)
     # Head on, the refracted ray keeps its line (the offset is along it): float32 rounding only,
     # measured 4e-7.
     error, where = worst(image, expected)
-    assert error <= 1e-5, (f"camera_in_glass: pixel {where} is {image[where]}, (1 - F0) ahead + F0 (1 - F0) "
-                           f"behind ... gives {expected[where]} (|diff| {error:.3g})")
+    assert error <= 1e-5, (
+        f"camera_in_glass: pixel {where} is {image[where]}, (1 - F0) ahead + F0 (1 - F0) "
+        f"behind ... gives {expected[where]} (|diff| {error:.3g})"
+    )
     assert rays["refracted"] == 5 * SIZE * SIZE and rays["reflected"] == 5 * SIZE * SIZE, rays
 
 
@@ -506,8 +532,9 @@ def test_camera_in_passthrough_sees_the_world_tinted_t_once(tmp_path):
     t = np.array([0.6, 0.8, 0.6])
     kd = np.array([0.1, 0.3, 0.1])
     centre, radius = np.array([0.3, 0.4, 0.0]), 2.0
-    world = image_of(changed(tmp_path, "camera_in_passthrough",
-                             (shape_block("the pass-through sphere around the camera"), "", 1)))
+    world = image_of(
+        changed(tmp_path, "camera_in_passthrough", (shape_block("the pass-through sphere around the camera"), "", 1))
+    )
     origin, d = camera_rays(path)
     assert np.allclose(origin, centre)
     p = centre + radius * d
@@ -515,8 +542,10 @@ def test_camera_in_passthrough_sees_the_world_tinted_t_once(tmp_path):
     expected = (1 - t) * bubble + t * world
     image = image_of(path)
     error, where = worst(image, expected)
-    assert error <= 1e-5, (f"camera_in_passthrough: pixel {where} is {image[where]}, (1 - T) bubble + "
-                           f"T world gives {expected[where]} (|diff| {error:.3g})")
+    assert error <= 1e-5, (
+        f"camera_in_passthrough: pixel {where} is {image[where]}, (1 - T) bubble + "
+        f"T world gives {expected[where]} (|diff| {error:.3g})"
+    )
 
 
 def test_light_in_passthrough_lights_the_world_through_t(tmp_path):
@@ -540,8 +569,7 @@ def test_light_in_passthrough_lights_the_world_through_t(tmp_path):
     t_lantern, closest = sphere_t(origin, d, light, 1.5)
     seen = np.isfinite(t_lantern)
     inner = AMBIENT * kd_lantern + kd_lantern * 1.0
-    expected = np.where(seen[..., None],
-                        (1 - t) * AMBIENT * kd_lantern + t * ((1 - t) * inner + t * world), world)
+    expected = np.where(seen[..., None], (1 - t) * AMBIENT * kd_lantern + t * ((1 - t) * inner + t * world), world)
     image = image_of(path)
     assert 100 < seen.sum() < 600, seen.sum()
     assert np.abs(closest - 1.5).min() > 1e-3, "a camera ray grazes the lantern: pick another pixel set"
@@ -549,8 +577,10 @@ def test_light_in_passthrough_lights_the_world_through_t(tmp_path):
     # restarts twice ~1e-3 aside but the floor's and wall's n.l hardly change over 1e-3).
     error, where = worst(image, expected)
     what = "through the lantern" if seen[where] else "lit through T"
-    assert error <= 1e-5, (f"light_in_passthrough: pixel {where} ({what}) is {image[where]}, the formula "
-                           f"gives {expected[where]} (|diff| {error:.3g})")
+    assert error <= 1e-5, (
+        f"light_in_passthrough: pixel {where} ({what}) is {image[where]}, the formula "
+        f"gives {expected[where]} (|diff| {error:.3g})"
+    )
     # The same world without the lantern is lit with S = 1: brighter by (1 - T) kd n.l.
     without = image_of(changed(tmp_path, "light_in_passthrough", (shape_block("the pass-through sphere"), "", 1)))
     error, where = worst(without, phong(p, normal, d, kd, light), ~seen)
@@ -558,6 +588,7 @@ def test_light_in_passthrough_lights_the_world_through_t(tmp_path):
 
 
 # -- light_on_surface: the light in the wall's plane, at the point the centre pixel sees --
+
 
 def test_light_on_surface_leaves_its_wall_ambient_and_lights_the_rest_by_the_formula():
     path = HARD / "light_on_surface.xml"
@@ -585,8 +616,16 @@ def test_light_on_surface_leaves_its_wall_ambient_and_lights_the_rest_by_the_for
     shadowless = segment_misses_sphere(p, np.broadcast_to(light, p.shape), centre, radius)
     clear = segment_misses_sphere(p, np.broadcast_to(light, p.shape), centre, radius, 1e-3)
     shadowed = ~segment_misses_sphere(p, np.broadcast_to(light, p.shape), centre, radius, -1e-3)
-    floor = phong(p, np.array([0.0, 1.0, 0.0]), d, [0.4, 0.5, 0.6], light, ks=0.5, exponent=20,
-                  visible=shadowless[..., None].astype(float))
+    floor = phong(
+        p,
+        np.array([0.0, 1.0, 0.0]),
+        d,
+        [0.4, 0.5, 0.6],
+        light,
+        ks=0.5,
+        exponent=20,
+        visible=shadowless[..., None].astype(float),
+    )
     sphere = phong(p, normalize(p - centre), d, [0.9, 0.3, 0.1], light, ks=1.0, exponent=30)
     check_floor = on_floor & (clear | shadowed)
     check_sphere = on_sphere & (closest < radius * (1 - 1e-3))
@@ -594,11 +633,14 @@ def test_light_on_surface_leaves_its_wall_ambient_and_lights_the_rest_by_the_for
     for mask, expected, what in ((check_floor, floor, "floor"), (check_sphere, sphere, "sphere")):
         error, where = worst(image, expected, mask)
         # float32 rounding of the hit point, through the exponent-20/30 highlights: ~1e-6.
-        assert error <= 2e-5, (f"light_on_surface: {what} pixel {where} is {image[where]}, the formula "
-                               f"gives {expected[where]} (|diff| {error:.3g})")
+        assert error <= 2e-5, (
+            f"light_on_surface: {what} pixel {where} is {image[where]}, the formula "
+            f"gives {expected[where]} (|diff| {error:.3g})"
+        )
 
 
 # -- spheremap_nx / spheremap_pole: the asin mapping where asin's argument is 1 --
+
 
 def bilinear_clamp(image, u, v):
     """Mitsuba's bilinear bitmap lookup with wrap_mode "clamp" (uv (0, 0) = the file's top left),
@@ -609,8 +651,9 @@ def bilinear_clamp(image, u, v):
     fx, fy = (x - x0)[..., None], (y - y0)[..., None]
     xa, xb = np.clip(x0, 0, w - 1).astype(int), np.clip(x0 + 1, 0, w - 1).astype(int)
     ya, yb = np.clip(y0, 0, h - 1).astype(int), np.clip(y0 + 1, 0, h - 1).astype(int)
-    return ((1 - fy) * ((1 - fx) * image[ya, xa] + fx * image[ya, xb])
-            + fy * ((1 - fx) * image[yb, xa] + fx * image[yb, xb]))
+    return (1 - fy) * ((1 - fx) * image[ya, xa] + fx * image[ya, xb]) + fy * (
+        (1 - fx) * image[yb, xa] + fx * image[yb, xb]
+    )
 
 
 def spheremap_kd(image, n):
@@ -658,8 +701,10 @@ def test_spheremap_at_asin_1_shows_the_texture_at_the_formulas_s_t(name, axis, t
     # The edge texel itself, not a blend with the opposite edge: with wrap "repeat" the centre
     # would average the image's last and first columns (R 0.47 instead of 0.94 here).
     centre_error = np.abs(ramped[CENTRE, CENTRE] - expected[CENTRE, CENTRE]).max()
-    assert centre_error < 1e-5, (f"{name}: centre pixel {ramped[CENTRE, CENTRE]}, the formula "
-                                 f"{expected[CENTRE, CENTRE]}: s, t wrong, or the image wrapped?")
+    assert centre_error < 1e-5, (
+        f"{name}: centre pixel {ramped[CENTRE, CENTRE]}, the formula "
+        f"{expected[CENTRE, CENTRE]}: s, t wrong, or the image wrapped?"
+    )
     rest = on_sphere & (np.abs(closest - 3.0) > 3e-3)  # off the silhouette too
     rest[CENTRE, CENTRE] = False
     error, where = worst(ramped, expected, rest)
@@ -668,7 +713,7 @@ def test_spheremap_at_asin_1_shows_the_texture_at_the_formulas_s_t(name, axis, t
 
 # -- checker_boundaries: the brief's int() checker across 0 and negative cells --
 
-CHECKER_WALL = (np.array([0.1, 0.1, 0.1]), np.array([0.8, 0.0, 0.8]))   # trunc, axes yz, on x = -10
+CHECKER_WALL = (np.array([0.1, 0.1, 0.1]), np.array([0.8, 0.0, 0.8]))  # trunc, axes yz, on x = -10
 CHECKER_FLOOR = (np.array([0.9, 0.9, 0.9]), np.array([0.1, 0.4, 0.1]))  # floor, axes xz, on y = -6.3
 
 
@@ -679,11 +724,14 @@ def checker_expected(path: Path, wall_rounding=np.trunc):
     t_wall, t_floor = plane_t(origin, d, 0, -10.0), plane_t(origin, d, 1, -6.3)
     on_wall = t_wall < t_floor
     p = origin + np.minimum(t_wall, t_floor)[..., None] * d
-    wall_cell = wall_rounding(p[..., 1]) + wall_rounding(p[..., 2])      # ((int(y) + int(z)) % 2)
+    wall_cell = wall_rounding(p[..., 1]) + wall_rounding(p[..., 2])  # ((int(y) + int(z)) % 2)
     floor_cell = np.floor(p[..., 0]) + np.floor(p[..., 2])
     odd = np.where(on_wall, np.mod(wall_cell, 2) == 1, np.mod(floor_cell, 2) == 1)
-    colours = np.where(on_wall[..., None], np.where(odd[..., None], *CHECKER_WALL[::-1]),
-                       np.where(odd[..., None], *CHECKER_FLOOR[::-1]))
+    colours = np.where(
+        on_wall[..., None],
+        np.where(odd[..., None], *CHECKER_WALL[::-1]),
+        np.where(odd[..., None], *CHECKER_FLOOR[::-1]),
+    )
     normal = np.where(on_wall[..., None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
     expected = phong(p, normal, d, colours, light)
     # a pixel whose point is within 1e-6 of a cell line in either axis of its pattern
@@ -710,14 +758,18 @@ def test_checker_boundaries_follow_int_y_plus_int_z():
     assert tells.sum() > 200 and (p[tells][:, 1] * p[tells][:, 2] < 0).all(), tells.sum()
     _, d = camera_rays(path)
     normal = np.where(on_wall[..., None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-    either = [phong(p, normal, d, np.where(on_wall[..., None], c_wall, c_floor), light_of(path))
-              for c_wall, c_floor in zip(CHECKER_WALL, CHECKER_FLOOR)]
+    either = [
+        phong(p, normal, d, np.where(on_wall[..., None], c_wall, c_floor), light_of(path))
+        for c_wall, c_floor in zip(CHECKER_WALL, CHECKER_FLOOR)
+    ]
     for engine in (LLVM, SCALAR):
         image = image_of(path, engine)
         bad = checker_mismatches(image, path)
         first = tuple(int(v) for v in bad[0]) if len(bad) else None
-        assert len(bad) == 0, (f"checker_boundaries ({engine}): {len(bad)} pixels off the formula, first "
-                               f"{first}: {image[first]} vs {expected[first]}")
+        assert len(bad) == 0, (
+            f"checker_boundaries ({engine}): {len(bad)} pixels off the formula, first "
+            f"{first}: {image[first]} vs {expected[first]}"
+        )
         # On a line either neighbouring cell is right: the pixel is one of the two shaded colours.
         nearest = np.minimum(*(np.abs(image - option).max(-1) for option in either))
         error, where = worst(nearest, 0.0, on_line)
@@ -726,12 +778,16 @@ def test_checker_boundaries_follow_int_y_plus_int_z():
 
 def test_checker_check_fails_for_a_floor_rounded_wall(tmp_path):
     # The test can fail: the same wall with rounding "floor" differs wherever exactly one of y, z < 0.
-    path = changed(tmp_path, "checker_boundaries",
-                   (r'(<string name="axes" value="yz"/>\s*<string name="rounding" value=)"trunc"', r'\1"floor"', 1))
+    path = changed(
+        tmp_path,
+        "checker_boundaries",
+        (r'(<string name="axes" value="yz"/>\s*<string name="rounding" value=)"trunc"', r'\1"floor"', 1),
+    )
     assert len(checker_mismatches(image_of(path), HARD / "checker_boundaries.xml")) > 150
 
 
 # -- phong_exponents: exponents 1e4 (a highlight of one pixel) and 1e-3 (a step at r.v = 0) --
+
 
 def test_phong_exponents_1e4_is_kd_only_but_one_pixel_and_1e_3_adds_ks_wherever_r_v_is_positive():
     path = HARD / "phong_exponents.xml"
@@ -743,8 +799,11 @@ def test_phong_exponents_1e4_is_kd_only_but_one_pixel_and_1e_3_adds_ks_wherever_
     assert np.abs(p[..., 0] - 0.37).min() > 1e-3  # no pixel on the seam between the two walls
     kd = [0.4, 0.4, 0.4]
     kd_only = phong(p, n, d, kd, light)
-    expected = np.where(left[..., None], phong(p, n, d, kd, light, ks=1.0, exponent=1e4),
-                        phong(p, n, d, kd, light, ks=0.5, exponent=1e-3))
+    expected = np.where(
+        left[..., None],
+        phong(p, n, d, kd, light, ks=1.0, exponent=1e4),
+        phong(p, n, d, kd, light, ks=0.5, exponent=1e-3),
+    )
     l = normalize(light - p)
     r_dot_v = dot(2 * l[..., 2:3] * n - l, -d)
     assert np.abs(r_dot_v[~left]).min() > 1e-5  # no pixel where float32 could flip the sign of r.v
@@ -767,11 +826,13 @@ def test_phong_exponents_1e4_is_kd_only_but_one_pixel_and_1e_3_adds_ks_wherever_
     error, where = worst(image, expected, ~_pixels((CENTRE, 8)))
     assert error <= 1e-5, f"phong_exponents: pixel {where} is {image[where]}, the formula gives {expected[where]}"
     rel = np.abs(image[CENTRE, 8] - expected[CENTRE, 8]).max() / expected[CENTRE, 8].max()
-    assert rel <= HIGHLIGHT_REL_TOL, (f"phong_exponents: the highlight is {image[CENTRE, 8]}, the formula "
-                                      f"{expected[CENTRE, 8]}")
+    assert rel <= HIGHLIGHT_REL_TOL, (
+        f"phong_exponents: the highlight is {image[CENTRE, 8]}, the formula {expected[CENTRE, 8]}"
+    )
 
 
 # -- grazing_plane / grazing_sphere: rays at grazing angles --
+
 
 def test_grazing_plane_is_the_formula_to_the_horizon():
     path = HARD / "grazing_plane.xml"
@@ -781,7 +842,7 @@ def test_grazing_plane_is_the_formula_to_the_horizon():
     floor = np.isfinite(t) & (np.abs(p[..., 0]) <= 1000) & (np.abs(p[..., 2]) <= 1000)
     # Looking level from 1 above: the rows below the centre see the floor (row 17 at 45 units, at
     # 1.3 degrees), the centre row is parallel to it, the rows above see the sky (background 0).
-    assert floor[CENTRE + 1:].all() and not floor[:CENTRE + 1].any()
+    assert floor[CENTRE + 1 :].all() and not floor[: CENTRE + 1].any()
     kd = np.array([0.5, 0.4, 0.3])
     expected = np.where(floor[..., None], phong(p, np.array([0.0, 1.0, 0.0]), d, kd, light_of(path)), 0.0)
     image = image_of(path)
@@ -790,10 +851,11 @@ def test_grazing_plane_is_the_formula_to_the_horizon():
     # n.l toward a light 20 units away by ~1e-6 (measured 6e-6 max, llvm); no acne: no floor pixel
     # falls to the ambient 0.2 kd, and no speckle: every row is the formula's smooth curve.
     error, where = worst(image, expected)
-    assert error <= 5e-5, (f"grazing_plane: pixel {where} is {image[where]}, the formula gives "
-                           f"{expected[where]} (|diff| {error:.3g})")
-    steps = np.diff(image[CENTRE + 1:, :, 0], axis=1)
-    expected_steps = np.diff(expected[CENTRE + 1:, :, 0], axis=1)
+    assert error <= 5e-5, (
+        f"grazing_plane: pixel {where} is {image[where]}, the formula gives {expected[where]} (|diff| {error:.3g})"
+    )
+    steps = np.diff(image[CENTRE + 1 :, :, 0], axis=1)
+    expected_steps = np.diff(expected[CENTRE + 1 :, :, 0], axis=1)
     assert (np.sign(steps) == np.sign(expected_steps))[np.abs(expected_steps) > 1e-4].all(), "speckle along a row"
 
 
@@ -833,19 +895,23 @@ def test_grazing_sphere_tangent_rays_show_the_sphere_or_the_wall_never_anything_
         assert (image >= 0).all() and (image[..., 0] <= maximum[..., 0] + 1e-6).all(), f"{engine}: out of range"
         # Away from the tangent rays: float32 rounding (measured 4e-6 near the silhouette).
         error, where = worst(image, expected, ~tangent)
-        assert error <= 5e-5, (f"grazing_sphere ({engine}): pixel {where} is {image[where]}, the formula "
-                               f"gives {expected[where]} (|diff| {error:.3g})")
+        assert error <= 5e-5, (
+            f"grazing_sphere ({engine}): pixel {where} is {image[where]}, the formula "
+            f"gives {expected[where]} (|diff| {error:.3g})"
+        )
         # A tangent ray may hit (then n is within ~1e-3 of the tangency's, a hit a rounding inside
         # it: n.l moves by ~1e-3) or miss (the wall). Nothing else: no NaN, no black, no speckle.
         for row, col in np.argwhere(tangent):
             value = image[row, col]
             choices = {"sphere": sphere[row, col], "wall": wall[row, col]}
             gaps = {what: float(np.abs(value - v).max()) for what, v in choices.items()}
-            assert min(gaps.values()) <= 5e-3, (f"grazing_sphere ({engine}): tangent pixel {(int(row), int(col))} "
-                                                f"is {value}, off both: {gaps}")
+            assert min(gaps.values()) <= 5e-3, (
+                f"grazing_sphere ({engine}): tangent pixel {(int(row), int(col))} is {value}, off both: {gaps}"
+            )
 
 
 # -- cube_corner / cube_edge_on / cubes_touching: cubes of six rectangles, rays on their edges --
+
 
 def box_faces(origin, d, lo, hi):
     """Where rays meet the closed box [lo, hi]: (t, hit mask, hit points, faces), faces a list of
@@ -902,9 +968,11 @@ def test_cube_corner_edge_rays_see_one_of_the_faces_meeting_there(engine):
     # Every face the camera sees (+x, +y, +z) faces the light (2, 6, 3) unshadowed: kd (0.2 + n.l),
     # never less than the ambient 0.2 kd; on the edge, either face's value.
     bad = cube_check(image, d, p, hit, faces, lambda q: kd, light_of(path))
-    assert bad.sum() == 0, (f"cube_corner ({engine}): cube pixels {pixels_of(bad)} show none of the faces "
-                           f"there: {image[bad].round(4).tolist()} (ambient only, 0.2 kd = {AMBIENT * kd}: "
-                           f"a face from inside; 0.08: the floor inside the cube)")
+    assert bad.sum() == 0, (
+        f"cube_corner ({engine}): cube pixels {pixels_of(bad)} show none of the faces "
+        f"there: {image[bad].round(4).tolist()} (ambient only, 0.2 kd = {AMBIENT * kd}: "
+        f"a face from inside; 0.08: the floor inside the cube)"
+    )
 
 
 @pytest.mark.parametrize("engine", [LLVM, SCALAR, "reference"])
@@ -916,14 +984,18 @@ def test_cubes_touching_seam_shows_red_or_blue_never_the_inside(engine):
     assert seam[:, CENTRE].sum() == seam.sum() > 10, np.argwhere(seam).tolist()
     image = image_of(path, engine)
     red, blue = np.array([0.8, 0.2, 0.1]), np.array([0.1, 0.3, 0.8])
+
     # Each cube's front and top face the light (1, 6, 5) unshadowed; on the seam (x = 0) either cube.
     def cube(kd, side):  # kd on that cube's side of x = 0 (the seam on both), none elsewhere
         return lambda q: np.where(side(q[..., 0])[..., None], kd, np.inf)
 
-    bad = (cube_check(image, d, p, hit, faces, cube(red, lambda x: x <= 1e-9), light_of(path))
-           & cube_check(image, d, p, hit, faces, cube(blue, lambda x: x >= -1e-9), light_of(path)))
-    assert bad.sum() == 0, (f"cubes_touching ({engine}): cube pixels {pixels_of(bad)} show neither cube's "
-                           f"face there: {image[bad].round(4).tolist()}")
+    bad = cube_check(image, d, p, hit, faces, cube(red, lambda x: x <= 1e-9), light_of(path)) & cube_check(
+        image, d, p, hit, faces, cube(blue, lambda x: x >= -1e-9), light_of(path)
+    )
+    assert bad.sum() == 0, (
+        f"cubes_touching ({engine}): cube pixels {pixels_of(bad)} show neither cube's "
+        f"face there: {image[bad].round(4).tolist()}"
+    )
 
 
 @pytest.mark.parametrize("engine", [LLVM, SCALAR, "reference"])
@@ -936,15 +1008,17 @@ def test_cube_edge_on_silhouette_rays_see_the_front_face_or_past_it(engine, tmp_
     silhouette = np.zeros(hit.shape, dtype=bool)
     for normal, on in faces:
         silhouette |= on & (np.abs(dot(d, normal)) < 1e-12)
-    assert silhouette.sum() == 33 and silhouette[CENTRE:, CENTRE].all() and silhouette[CENTRE, :CENTRE + 1].all()
+    assert silhouette.sum() == 33 and silhouette[CENTRE:, CENTRE].all() and silhouette[CENTRE, : CENTRE + 1].all()
     image = image_of(path, engine)
     # What a silhouette ray sees when it misses: the same scene with the cube 1e-4 smaller.
     shrunk = image_of(changed(tmp_path, "cube_edge_on", (r'<scale value="1"/>', '<scale value="0.9999"/>', 6)), engine)
     kd = np.array([0.2, 0.7, 0.3])
     # The front face faces the light (-3, 4, 5) unshadowed: kd (0.2 + n.l).
     bad = cube_check(image, d, p, hit, faces, lambda q: kd, light_of(path), misses=(silhouette, shrunk))
-    assert bad.sum() == 0, (f"cube_edge_on ({engine}): pixels {pixels_of(bad)} show neither the front face "
-                           f"nor what is behind it: {image[bad].round(4).tolist()}")
+    assert bad.sum() == 0, (
+        f"cube_edge_on ({engine}): pixels {pixels_of(bad)} show neither the front face "
+        f"nor what is behind it: {image[bad].round(4).tolist()}"
+    )
     # Off the cube and its silhouette, the 1e-4 smaller cube changes nothing but the pixels whose
     # shadow ray passes within 1e-4 of the cube's edges (the floor point at pixel (25, 28) sends
     # its shadow ray exactly through the edge x = y = 1: lit or shadowed is a coin toss there).
@@ -962,6 +1036,7 @@ def test_cube_edge_on_silhouette_rays_see_the_front_face_or_past_it(engine, tmp_
 
 
 # -- tiny_sphere / squashed_rect: objects thinner than a pixel's footprint --
+
 
 def differing_pixels(path, without, engine) -> set[tuple[int, int]]:
     return set(pixels_of(np.abs(image_of(path, engine) - image_of(without, engine)).max(-1) > 0))
@@ -991,8 +1066,12 @@ def test_squashed_rects_are_seen_only_along_the_centre_row_and_column(tmp_path):
     light = light_of(path)
     origin, d = camera_rays(path)
     lines = _pixels((CENTRE, slice(None)), (slice(None), CENTRE))
-    without = changed(tmp_path, "squashed_rect", (shape_block("a vertical sliver"), "", 1),
-                      (shape_block("a horizontal mirror sliver"), "", 1))
+    without = changed(
+        tmp_path,
+        "squashed_rect",
+        (shape_block("a vertical sliver"), "", 1),
+        (shape_block("a horizontal mirror sliver"), "", 1),
+    )
     # The vertical sliver (x in +-1e-6, |y| <= 3, z = -8) in the centre column, the horizontal
     # mirror one (|x| <= 3, y in +-1e-6, z = -9) in the centre row behind it: their own Phong terms
     # (normal +z, unshadowed; the mirror branch goes back out of the scene: background 0).
@@ -1003,8 +1082,11 @@ def test_squashed_rects_are_seen_only_along_the_centre_row_and_column(tmp_path):
     assert on_vertical[:, CENTRE].all() and on_horizontal[CENTRE].sum() >= 28, on_horizontal[CENTRE].sum()
     assert not ((on_vertical | on_horizontal) & ~lines).any()
     n = np.array([0.0, 0.0, 1.0])
-    expected = np.where(on_vertical[..., None], phong(p8, n, d, [0.9, 0.1, 0.1], light, ks=1.0, exponent=20),
-                        phong(p9, n, d, [0.1, 0.1, 0.9], light, ks=1.0, exponent=20))
+    expected = np.where(
+        on_vertical[..., None],
+        phong(p8, n, d, [0.9, 0.1, 0.1], light, ks=1.0, exponent=20),
+        phong(p9, n, d, [0.1, 0.1, 0.9], light, ks=1.0, exponent=20),
+    )
     for engine in (LLVM, SCALAR, "reference"):
         changed_pixels = differing_pixels(path, without, engine)
         off_lines = sorted(changed_pixels - set(pixels_of(lines)))
@@ -1012,5 +1094,7 @@ def test_squashed_rects_are_seen_only_along_the_centre_row_and_column(tmp_path):
         # ... and there they show the slivers, shaded with their normal (from a 1e-6 scale: float32).
         image = image_of(path, engine)
         error, where = worst(image, expected, on_vertical | on_horizontal)
-        assert error <= 1e-5, (f"squashed_rect ({engine}): sliver pixel {where} is {image[where]}, the "
-                               f"formula gives {expected[where]} (|diff| {error:.3g})")
+        assert error <= 1e-5, (
+            f"squashed_rect ({engine}): sliver pixel {where} is {image[where]}, the "
+            f"formula gives {expected[where]} (|diff| {error:.3g})"
+        )

@@ -23,11 +23,11 @@ STAGES = sorted((SCENES / "stages").glob("[0-9][0-9]_*.xml"))
 
 
 def with_layers(name, variant="llvm_ad_rgb", size=16, scene=None):
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
     from whitted.scene.shipped import resolve
+
+    import mitsuba as mi
 
     whitted.register(variant)
     scene = scene if scene is not None else load_file(resolve(str(name)), width=size, height=size)
@@ -40,7 +40,7 @@ def summed(image, names, channels: int):
     colour = image[..., :channels]
     layers = image[..., channels:]
     assert layers.shape[-1] == len(names)
-    total = sum(layers[..., k:k + channels] for k in range(0, len(names), channels))
+    total = sum(layers[..., k : k + channels] for k in range(0, len(names), channels))
     return colour, total
 
 
@@ -55,9 +55,17 @@ def test_the_layers_of_every_stage_sum_to_its_image_and_are_those_it_calls_for(s
     colour, total = summed(image, names, 3)
     assert np.abs(total - colour).max() <= 1e-6 * max(1.0, np.abs(colour).max())
     effects = scene.integrator().prepare(scene)
-    expected = [name for name, present in (
-        ("ambient", True), ("direct", effects.delta_lights > 0), ("reflection", effects.reflection),
-        ("refraction", effects.refraction), ("passthrough", effects.passthrough)) if present]
+    expected = [
+        name
+        for name, present in (
+            ("ambient", True),
+            ("direct", effects.delta_lights > 0),
+            ("reflection", effects.reflection),
+            ("refraction", effects.refraction),
+            ("passthrough", effects.passthrough),
+        )
+        if present
+    ]
     assert effects_named(names) == expected
 
 
@@ -71,20 +79,20 @@ def test_the_layers_sum_to_the_image_in_mono_and_spectral(variant, channels):
 
 def test_a_layer_holds_only_paths_whose_first_branch_is_its_kind(llvm):
     image, names, scene = with_layers(SCENES / "stages" / "07_mirror_sphere.xml")
-    reflection = image[..., 3 + names.index("reflection.R"):3 + names.index("reflection.R") + 3]
+    reflection = image[..., 3 + names.index("reflection.R") : 3 + names.index("reflection.R") + 3]
     # the pixels whose camera ray hits the mirror: where the reflection layer is lit at all
     lit = reflection.max(axis=-1) > 0
     assert 0 < lit.mean() < 0.5
     # elsewhere the first hit is the diffuse floor or wall: everything is ambient + direct
-    ambient = image[..., 3 + names.index("ambient.R"):][..., :3]
-    direct = image[..., 3 + names.index("direct.R"):][..., :3]
+    ambient = image[..., 3 + names.index("ambient.R") :][..., :3]
+    direct = image[..., 3 + names.index("direct.R") :][..., :3]
     assert np.allclose((ambient + direct)[~lit], image[..., :3][~lit], atol=1e-6)
 
 
 def test_without_layers_nothing_is_added(llvm):
-    import mitsuba as mi
-
     from whitted import load_file
+
+    import mitsuba as mi
 
     scene = load_file(SCENES / "brief.xml", width=16, height=16)
     plain = np.asarray(mi.render(scene))
@@ -109,8 +117,9 @@ def test_cornell_box_has_an_emitted_layer_and_sums(llvm):
 
 
 def test_render_layers_writes_them_into_the_exr_and_the_sheet_beside_it(tmp_path):
-    result = whitted_cli("render", "stages/10_transparent", "--size", "24x16", "--layers",
-                         "-o", tmp_path / "t.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render", "stages/10_transparent", "--size", "24x16", "--layers", "-o", tmp_path / "t.exr", cwd=tmp_path
+    )
     assert result.returncode == 0, result.stderr
     assert "t.layers.png (the layers: ambient, direct, reflection, refraction, passthrough)" in result.stdout
     import OpenEXR
@@ -120,13 +129,17 @@ def test_render_layers_writes_them_into_the_exr_and_the_sheet_beside_it(tmp_path
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.exr", "t.layers.png", "t.png"]
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--adaptive", "0.1"], "--layers samples every pixel alike: not with --adaptive"),
-    (["--engine", "reference"], "--layers is the whitted integrator's"),
-    (["--integrator", "path"], "--layers splits the whitted integrator's image"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--adaptive", "0.1"], "--layers samples every pixel alike: not with --adaptive"),
+        (["--engine", "reference"], "--layers is the whitted integrator's"),
+        (["--integrator", "path"], "--layers splits the whitted integrator's image"),
+    ],
+)
 def test_layers_where_they_have_no_meaning_is_one_line_and_exit_2(args, words, tmp_path):
-    result = whitted_cli("render", "stages/02_diffuse", "--size", "8x8", "--layers", *args,
-                         "-o", tmp_path / "x.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render", "stages/02_diffuse", "--size", "8x8", "--layers", *args, "-o", tmp_path / "x.exr", cwd=tmp_path
+    )
     assert result.returncode == 2 and words in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert not list(tmp_path.iterdir())

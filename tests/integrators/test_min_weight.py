@@ -12,7 +12,6 @@ import pytest
 
 from conftest import SCENES, render, scene_xml, write_scene
 
-
 BRIEF = SCENES / "brief.xml"
 SIZE = 48
 pytestmark = pytest.mark.filterwarnings("ignore:.*the scene has no light:RuntimeWarning")
@@ -36,8 +35,9 @@ MIRRORS = """<shape type="rectangle"><transform name="to_world"><scale value="10
 
 def reflected_per_pixel(tmp_path, min_weight: str | None) -> float:
     setting = "" if min_weight is None else f'<float name="min_weight" value="{min_weight}"/>'
-    path = write_scene(tmp_path, scene_xml(MIRRORS, integrator=setting, width=3, height=3, fov=10),
-                       f"mirrors_{min_weight}.xml")
+    path = write_scene(
+        tmp_path, scene_xml(MIRRORS, integrator=setting, width=3, height=3, fov=10), f"mirrors_{min_weight}.xml"
+    )
     _, scene = render(path, max_depth=32)
     counts = scene.integrator().ray_counts()
     assert counts["camera"] == 9

@@ -28,26 +28,28 @@ import math
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from whitted.errors import WhittedError
 from whitted.render import render_file
 
+import numpy as np
+import pytest
+
 from conftest import ROOT, edited_copy
+
 HARD = ROOT / "scenes" / "mitsuba" / "hard"
 HARD_FILES = sorted(HARD.glob("*.xml"))
 DETERMINISTIC = ("lamp_through_glass_and_mirror", "light_inside_mask", "two_hundred_lights")
 SAMPLED = ("area_light_touching", "envmap_sun_at_horizon", "roughness_near_0", "roughness_near_1")
 LLVM, SCALAR = "llvm_ad_rgb", "scalar_rgb"
-SIZE, SMALL = 33, 8   # the scenes' default size; scalar_rgb's (even: no camera ray on a centre line)
-M = 64                # renders per estimate
+SIZE, SMALL = 33, 8  # the scenes' default size; scalar_rgb's (even: no camera ray on a centre line)
+M = 64  # renders per estimate
 SIGMAS = 5.5
-VARIANT_TOL = 1e-4    # deterministic scalar vs llvm, as scenes/hard (test_hard_cases.py)
-FLOAT_REL = 1e-5      # "to float precision": float32 sums and products, relative
+VARIANT_TOL = 1e-4  # deterministic scalar vs llvm, as scenes/hard (test_hard_cases.py)
+FLOAT_REL = 1e-5  # "to float precision": float32 sums and products, relative
 
 
 # ---- Rendering --------------------------------------------------------------------------------
+
 
 def register(variant: str) -> None:
     import whitted
@@ -72,8 +74,16 @@ def direct():
 _RENDERS: dict = {}
 
 
-def renders(path, *, variant: str = LLVM, integrator: str = "whitted", count: int = M,
-            spp: int | None = None, first_seed: int = 0, **overrides) -> np.ndarray:
+def renders(
+    path,
+    *,
+    variant: str = LLVM,
+    integrator: str = "whitted",
+    count: int = M,
+    spp: int | None = None,
+    first_seed: int = 0,
+    **overrides,
+) -> np.ndarray:
     """(count, H, W, 3) float64: ``count`` renders with seeds first_seed, first_seed + 1, ...
     (cached per session)."""
     import mitsuba as mi
@@ -82,8 +92,10 @@ def renders(path, *, variant: str = LLVM, integrator: str = "whitted", count: in
     if key not in _RENDERS:
         scene = scene_of(path, variant, **overrides)
         chosen = direct() if integrator == "direct" else None
-        images = [np.array(mi.render(scene, integrator=chosen, seed=seed, spp=spp or 0),
-                           dtype=np.float64)[..., :3] for seed in range(first_seed, first_seed + count)]
+        images = [
+            np.array(mi.render(scene, integrator=chosen, seed=seed, spp=spp or 0), dtype=np.float64)[..., :3]
+            for seed in range(first_seed, first_seed + count)
+        ]
         _RENDERS[key] = np.stack(images)
         if variant != LLVM:
             register(LLVM)
@@ -126,8 +138,9 @@ def pixel_rays(path, size: int = SIZE, grid: int = 1):
     sensor = scene_of(path, width=size, height=size).sensors()[0]
     cells = (np.arange(size * grid) + 0.5) / (size * grid)
     y, x = np.meshgrid(cells, cells, indexing="ij")
-    ray, _ = sensor.sample_ray(0.0, 0.5, mi.Point2f(x.ravel().astype(np.float32), y.ravel().astype(np.float32)),
-                               mi.Point2f(0.5))
+    ray, _ = sensor.sample_ray(
+        0.0, 0.5, mi.Point2f(x.ravel().astype(np.float32), y.ravel().astype(np.float32)), mi.Point2f(0.5)
+    )
 
     def pixels(v):
         return np.array(v, dtype=np.float64).T.reshape(size, grid, size, grid, 3).transpose(0, 2, 1, 3, 4)
@@ -150,6 +163,7 @@ def first_hits(path, size: int = SIZE) -> np.ndarray:
 
 
 # ---- 1. Every case: finite, and the two variants agree --------------------------------------
+
 
 def test_every_scene_is_a_case_with_its_header_in_mitsubas_units():
     assert {p.stem for p in HARD_FILES} == set(DETERMINISTIC) | set(SAMPLED)
@@ -198,8 +212,9 @@ SCALAR_SPP, SCALAR_RENDERS = 64, 4
 def test_sampled_case_scalar_equals_llvm_in_expectation(name):
     path = HARD / f"{name}.xml"
     fast = renders(path, spp=SCALAR_SPP, count=4 * M, width=SMALL, height=SMALL)
-    slow = renders(path, variant=SCALAR, count=SCALAR_RENDERS, spp=SCALAR_SPP, first_seed=1000,
-                   width=SMALL, height=SMALL).mean(axis=0)
+    slow = renders(
+        path, variant=SCALAR, count=SCALAR_RENDERS, spp=SCALAR_SPP, first_seed=1000, width=SMALL, height=SMALL
+    ).mean(axis=0)
     mean, error = estimate(fast)
     spread = fast.std(axis=0, ddof=1) / math.sqrt(SCALAR_RENDERS)
     z, where, over = disagreement((mean, error), (slow, spread))
@@ -251,11 +266,19 @@ def area_light_expected(path) -> tuple[np.ndarray, np.ndarray, float]:
             t_floor = np.where(d[..., 1] < 0, -origin[..., 1] / d[..., 1], np.inf)
             t_roof = np.where(d @ ROOF_NORMAL < 0, -(origin @ ROOF_NORMAL) / (d @ ROOF_NORMAL), np.inf)
         at_roof = origin + np.where(np.isfinite(t_roof), t_roof, 0.0)[..., None] * d
-        roof = np.isfinite(t_roof) & (at_roof[..., 0] >= -math.sqrt(3)) & (at_roof[..., 0] <= 0) & \
-            (np.abs(at_roof[..., 2]) <= 3)
+        roof = (
+            np.isfinite(t_roof)
+            & (at_roof[..., 0] >= -math.sqrt(3))
+            & (at_roof[..., 0] <= 0)
+            & (np.abs(at_roof[..., 2]) <= 3)
+        )
         at_floor = origin + np.where(np.isfinite(t_floor), t_floor, 0.0)[..., None] * d
-        floor = np.isfinite(t_floor) & ~(roof & (t_roof < t_floor)) & \
-            (np.abs(at_floor[..., 0]) <= 4) & (np.abs(at_floor[..., 2]) <= 4)
+        floor = (
+            np.isfinite(t_floor)
+            & ~(roof & (t_roof < t_floor))
+            & (np.abs(at_floor[..., 0]) <= 4)
+            & (np.abs(at_floor[..., 2]) <= 4)
+        )
         roof &= ~floor
         assert not (floor & (at_floor[..., 0] > 0)).any()  # the floor past the hinge is hidden
         received = np.where(floor, polygon_irradiance(at_floor, np.array([0.0, 1.0, 0.0]), ROOF), 0.0)
@@ -324,21 +347,21 @@ EXTENT = 1000.0
 def fresnel_dielectric(cos_i: float, eta: float) -> tuple[float, float]:
     """(unpolarised reflectance, cos of the refracted angle) from the side where the relative
     index is ``eta``; (1, 0) past the critical angle."""
-    sin_t2 = (1 - cos_i ** 2) / eta ** 2
+    sin_t2 = (1 - cos_i**2) / eta**2
     if sin_t2 >= 1:
         return 1.0, 0.0
     cos_t = math.sqrt(1 - sin_t2)
     rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
     rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
-    return (rs ** 2 + rp ** 2) / 2, cos_t
+    return (rs**2 + rp**2) / 2, cos_t
 
 
 def fresnel_conductor(cos_i: float, eta: np.ndarray) -> np.ndarray:
     """Unpolarised reflectance of a conductor of complex index ``eta`` from air."""
-    sin2 = 1 - cos_i ** 2
-    root = np.sqrt(eta ** 2 - sin2)
+    sin2 = 1 - cos_i**2
+    root = np.sqrt(eta**2 - sin2)
     rs = (cos_i - root) / (cos_i + root)
-    rp = (eta ** 2 * cos_i - root) / (eta ** 2 * cos_i + root)
+    rp = (eta**2 * cos_i - root) / (eta**2 * cos_i + root)
     return (np.abs(rs) ** 2 + np.abs(rp) ** 2) / 2
 
 
@@ -374,14 +397,18 @@ def lamp_radiance(o: np.ndarray, d: np.ndarray, depth: int, max_depth: int) -> n
     if reflectance < 1:
         across = np.array([d[0], 0.0, d[2]]) / eta  # the tangential part scales by 1 / eta
         bent = across + np.array([0.0, math.copysign(cos_t, d[1]), 0.0])
-        result = result + (1 - reflectance) / eta ** 2 * lamp_radiance(p, bent, depth + 1, max_depth)
+        result = result + (1 - reflectance) / eta**2 * lamp_radiance(p, bent, depth + 1, max_depth)
     return result
 
 
 def lamp_expected(size: int = SIZE, max_depth: int = 6) -> np.ndarray:
     origins, directions = pixel_rays(LAMP, size)
-    return np.array([[lamp_radiance(origins[r, c, 0, 0], directions[r, c, 0, 0], 1, max_depth)
-                      for c in range(size)] for r in range(size)])
+    return np.array(
+        [
+            [lamp_radiance(origins[r, c, 0, 0], directions[r, c, 0, 0], 1, max_depth) for c in range(size)]
+            for r in range(size)
+        ]
+    )
 
 
 # The centre row's rays are horizontal (they leave the scene, or graze the planes at infinity);
@@ -406,17 +433,22 @@ def test_lamp_in_glass_and_mirror_is_L_times_the_fresnel_weights():
     check = ~LAMP_DEGENERATE
     error = np.abs(image - expected) / expected.clip(min=1e-30) / lamp_tolerance(cos)[..., None]
     where = np.unravel_index(np.argmax(np.where(check[..., None], error, 0)), error.shape)[:2]
-    assert error[check].max() <= 1, (f"pixel {where}: {image[where]} rendered, {expected[where]} by "
-                                     f"the Fresnel paths ({error[where].max():.2f} x the tolerance)")
+    assert error[check].max() <= 1, (
+        f"pixel {where}: {image[where]} rendered, {expected[where]} by "
+        f"the Fresnel paths ({error[where].max():.2f} x the tolerance)"
+    )
     # Each quadrant is what the header says: L directly; R L in the mirror (measured 0.37 .. 0.99 L);
     # through the slab 0.06 .. 0.90 L (the rows toward the horizon graze it); the mirror's image
     # through the slab darker still.
     h = SIZE // 2
-    quadrant = {"upper left": image[:h, :h], "upper right": image[:h, h + 1:],
-                "lower left": image[h + 1:, :h], "lower right": image[h + 1:, h + 1:]}
+    quadrant = {
+        "upper left": image[:h, :h],
+        "upper right": image[:h, h + 1 :],
+        "lower left": image[h + 1 :, :h],
+        "lower right": image[h + 1 :, h + 1 :],
+    }
     assert np.array_equal(quadrant["upper left"], np.broadcast_to(LAMP_L, quadrant["upper left"].shape))
-    for name, (low, high) in (("lower left", (0.3, 1.0)), ("upper right", (0.05, 0.93)),
-                              ("lower right", (0.05, 0.9))):
+    for name, (low, high) in (("lower left", (0.3, 1.0)), ("upper right", (0.05, 0.93)), ("lower right", (0.05, 0.9))):
         ratio = quadrant[name] / LAMP_L
         assert low < ratio.min() and ratio.max() < high, (name, ratio.min(), ratio.max())
 
@@ -425,7 +457,7 @@ def slab_pixels():
     """(pixels of the upper-right quadrant: the lamp through the slab, cos of their rays to the vertical)."""
     _, directions = pixel_rays(LAMP)
     mask = np.zeros((SIZE, SIZE), dtype=bool)
-    mask[: SIZE // 2, SIZE // 2 + 1:] = True
+    mask[: SIZE // 2, SIZE // 2 + 1 :] = True
     return mask, np.abs(directions[:, :, 0, 0, 1])
 
 
@@ -439,8 +471,11 @@ def test_lamp_through_the_slab_is_L_one_minus_F_squared_and_its_echoes():
     mask, cos = slab_pixels()
     f = np.array([[fresnel_dielectric(c, GLASS_ETA)[0] for c in row] for row in cos])[..., None]
     r = np.array([[fresnel_conductor(c, CONDUCTOR_ETA) for c in row] for row in cos])
-    for depth, expected in ((3, (1 - f) ** 2 * LAMP_L), (5, (1 - f) ** 2 * (1 + f * f + f * r) * LAMP_L),
-                            (6, (1 - f) ** 2 * (1 + f * f + f * r) * LAMP_L)):
+    for depth, expected in (
+        (3, (1 - f) ** 2 * LAMP_L),
+        (5, (1 - f) ** 2 * (1 + f * f + f * r) * LAMP_L),
+        (6, (1 - f) ** 2 * (1 + f * f + f * r) * LAMP_L),
+    ):
         image = image_of(LAMP, max_depth=depth)
         error = (np.abs(image[mask] - expected[mask]) / expected[mask] / lamp_tolerance(cos)[mask][..., None]).max()
         assert error <= 1, f"max_depth {depth}: the slab's pixels differ by {error:.2f} x the tolerance"
@@ -465,8 +500,10 @@ def test_sampled_case_equals_direct_in_expectation(name):
     ours = estimate(renders(path, spp=DIRECT_SPP))
     theirs = estimate(renders(path, integrator="direct", spp=DIRECT_SPP))
     z, where, over = disagreement(ours, theirs)
-    assert over == 0, (f"{name}: whitted and direct differ by {z:.2f} standard errors at {where} "
-                       f"({ours[0][where]} +- {ours[1][where]} vs {theirs[0][where]} +- {theirs[1][where]})")
+    assert over == 0, (
+        f"{name}: whitted and direct differ by {z:.2f} standard errors at {where} "
+        f"({ours[0][where]} +- {ours[1][where]} vs {theirs[0][where]} +- {theirs[1][where]})"
+    )
     # The comparison has power: most pixels' standard errors are a few % of their values at most.
     relative = ours[1] / np.maximum(ours[0], 1e-6)
     assert np.median(relative) < 0.05, f"{name}: median relative standard error {np.median(relative):.3f}"
@@ -491,8 +528,9 @@ def test_sampled_case_check_fails_against_a_changed_scene(tmp_path):
     # floor's diffuse albedo 0.5 changed to 0.4 finds the difference (up to 20 % of the floor's light).
     path = HARD / "roughness_near_1.xml"
     darker = changed(tmp_path, "roughness_near_1", (r'value="0\.5, 0\.5, 0\.5"', 'value="0.4, 0.4, 0.4"', 1))
-    _, _, over = disagreement(estimate(renders(path, spp=DIRECT_SPP)),
-                              estimate(renders(darker, integrator="direct", spp=DIRECT_SPP)))
+    _, _, over = disagreement(
+        estimate(renders(path, spp=DIRECT_SPP)), estimate(renders(darker, integrator="direct", spp=DIRECT_SPP))
+    )
     assert over > 50, f"only {over} values differ by more than {SIGMAS} standard errors"
 
 
@@ -509,15 +547,18 @@ def test_light_inside_mask_lights_everything_by_one_minus_opacity(tmp_path):
     assert outside.sum() > 700 and (seen == "lantern").sum() > 50  # measured 882 and 207 pixels
     # float32: the transmittance 0.7 is one product more, ~1 ulp: measured 6e-8 relative.
     error = np.abs(image - 0.7 * without) / without.clip(min=1e-30)
-    assert error[outside].max() <= FLOAT_REL, f"relative {error[outside].max():.3g} from 0.7 x the scene without the mask"
+    assert error[outside].max() <= FLOAT_REL, (
+        f"relative {error[outside].max():.3g} from 0.7 x the scene without the mask"
+    )
     assert without[outside].min() > 0  # everything outside is lit (no pixel trivially 0 = 0.7 x 0)
 
 
 def test_light_inside_mask_check_fails_with_opaque_shadows(tmp_path):
     # The test can fail: with shadow_mode "opaque" the mask blocks the light: everything outside
     # is dark (0, no ambient in Mitsuba's units), not 0.7 x lit.
-    opaque = image_of(changed(tmp_path, "light_inside_mask",
-                              (r'value="tinted"', 'value="opaque"', 1), out="opaque.xml"))
+    opaque = image_of(
+        changed(tmp_path, "light_inside_mask", (r'value="tinted"', 'value="opaque"', 1), out="opaque.xml")
+    )
     outside = np.isin(first_hits(MASK_SCENE), ["floor", "wall"])
     assert np.all(opaque[outside] == 0)
 
@@ -560,8 +601,10 @@ def test_two_hundred_lights_image_is_the_sum_of_its_halves(tmp_path):
     dr.flush_kernel_cache()  # so that the compile time printed is this scene's (Dr.Jit's disk cache may still serve it)
     full, stats = render_file(LIGHTS_SCENE)
     halves = [render_file(lights_subset(tmp_path, lambda i, k=k: i % 2 == k, f"half{k}.xml"))[0] for k in (0, 1)]
-    print(f"\ntwo_hundred_lights {stats.width}x{stats.height}: load {stats.load_s:.2f} s, "
-          f"compile {stats.compile_s:.2f} s, render {stats.render_s:.2f} s, rays {stats.rays}")
+    print(
+        f"\ntwo_hundred_lights {stats.width}x{stats.height}: load {stats.load_s:.2f} s, "
+        f"compile {stats.compile_s:.2f} s, render {stats.render_s:.2f} s, rays {stats.rays}"
+    )
     full = np.asarray(full, dtype=np.float64)
     total = sum(np.asarray(h, dtype=np.float64) for h in halves)
     assert np.isfinite(full).all() and full.max() > 0.1
@@ -574,8 +617,9 @@ def test_two_hundred_lights_image_is_the_sum_of_its_halves(tmp_path):
 def test_two_hundred_lights_check_fails_with_a_light_missing(tmp_path):
     # The test can fail: one light dropped from a half (199 in all) shows above float precision.
     full = np.asarray(render_file(LIGHTS_SCENE)[0], dtype=np.float64)
-    halves = [render_file(lights_subset(tmp_path, lambda i, k=k: i % 2 == k and i != 100, f"half{k}.xml"))[0]
-              for k in (0, 1)]
+    halves = [
+        render_file(lights_subset(tmp_path, lambda i, k=k: i % 2 == k and i != 100, f"half{k}.xml"))[0] for k in (0, 1)
+    ]
     total = sum(np.asarray(h, dtype=np.float64) for h in halves)
     assert (np.abs(full - total) / np.maximum(full, 1e-3)).max() > 10 * FLOAT_REL
 
@@ -589,10 +633,18 @@ UNMODELLED = {
     "envmap_sun_at_horizon": ['<emitter type="envmap">', '<bsdf type="roughplastic">'],
     "lamp_through_glass_and_mirror": ['<shape type="rectangle" id="lamp">', '<bsdf type="conductor">'],
     "light_inside_mask": ['<bsdf type="mask">'],
-    "roughness_near_0": ['<shape type="rectangle" id="lamp">', '<bsdf type="roughplastic">',
-                         '<bsdf type="roughconductor">', '<emitter type="constant">'],
-    "roughness_near_1": ['<shape type="rectangle" id="lamp">', '<bsdf type="roughplastic">',
-                         '<bsdf type="roughconductor">', '<emitter type="constant">'],
+    "roughness_near_0": [
+        '<shape type="rectangle" id="lamp">',
+        '<bsdf type="roughplastic">',
+        '<bsdf type="roughconductor">',
+        '<emitter type="constant">',
+    ],
+    "roughness_near_1": [
+        '<shape type="rectangle" id="lamp">',
+        '<bsdf type="roughplastic">',
+        '<bsdf type="roughconductor">',
+        '<emitter type="constant">',
+    ],
     "two_hundred_lights": ['<bsdf type="conductor">'],
 }
 
@@ -615,9 +667,16 @@ def test_reference_refuses_each_case_in_one_line(path):
 @pytest.mark.parametrize("path", HARD_FILES, ids=lambda p: p.stem)
 def test_reference_refuses_what_it_does_not_model(path, tmp_path):
     # In the brief's units and with a deterministic sampler, what is left to refuse is the element.
-    copy = changed(tmp_path, path.stem, (r'\s*<string name="units" value="mitsuba"/>', "", 1),
-                   (r'<sampler type="independent">', '<sampler type="stratified"><boolean name="jitter" value="false"/>',
-                    1 if path.stem in SAMPLED else 0))
+    copy = changed(
+        tmp_path,
+        path.stem,
+        (r'\s*<string name="units" value="mitsuba"/>', "", 1),
+        (
+            r'<sampler type="independent">',
+            '<sampler type="stratified"><boolean name="jitter" value="false"/>',
+            1 if path.stem in SAMPLED else 0,
+        ),
+    )
     message = refusal(copy)
     named = [element for element in UNMODELLED[path.stem] if element in message]
     assert named, f"{path.stem}: the reference refused {message!r}, none of {UNMODELLED[path.stem]}"

@@ -7,7 +7,6 @@ import pytest
 
 from conftest import SCENES, render, save_failure
 
-
 STAGES = sorted((SCENES / "stages").glob("*.xml"))
 
 
@@ -34,5 +33,7 @@ def test_scalar_and_llvm_variants_agree(stage, llvm):
     magnified = (difference > 1e-4).mean()
     if difference.max() > 1e-3 or magnified > 0.01 or (stage == "04_shadows" and difference.max() > 1e-4):
         folder = save_failure(f"scalar_vs_llvm_{stage}", llvm=fast, scalar=slow, difference=difference[..., None])
-        pytest.fail(f"scalar_rgb and llvm_ad_rgb differ by up to {difference.max():.2e} "
-                    f"({magnified:.1%} of pixels over 1e-4); images in {folder}")
+        pytest.fail(
+            f"scalar_rgb and llvm_ad_rgb differ by up to {difference.max():.2e} "
+            f"({magnified:.1%} of pixels over 1e-4); images in {folder}"
+        )

@@ -21,8 +21,8 @@ def camera_directions(width: int, height: int) -> np.ndarray:
     """World directions of the pixel-centre rays of the tests' camera (origin, looking down -z)."""
     fx = (np.arange(width) + 0.5) / width
     fy = (np.arange(height) + 0.5) / height
-    x = (2 * fx - 1) * TAN_HALF_FOV                    # image right is world +x
-    y = (1 - 2 * fy) * TAN_HALF_FOV * height / width   # image top is world +y
+    x = (2 * fx - 1) * TAN_HALF_FOV  # image right is world +x
+    y = (1 - 2 * fy) * TAN_HALF_FOV * height / width  # image top is world +y
     d = np.stack(np.broadcast_arrays(x[None, :], y[:, None], -np.ones((height, width))), axis=-1)
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
 
@@ -41,8 +41,9 @@ LIGHT_AT_EYE = """<emitter type="point"><point name="position" x="0" y="0" z="0"
 
 @pytest.mark.parametrize("bsdf", [PHONG_MATTE, DIFFUSE], ids=["phong", "diffuse"])
 def test_plane_lit_head_on_is_ambient_plus_lambert(tmp_path, llvm, bsdf):
-    path = write_scene(tmp_path, scene_xml(WALL.format(bsdf=bsdf) + LIGHT_AT_EYE,
-                                           integrator='<rgb name="ambient" value="0.1"/>'))
+    path = write_scene(
+        tmp_path, scene_xml(WALL.format(bsdf=bsdf) + LIGHT_AT_EYE, integrator='<rgb name="ambient" value="0.1"/>')
+    )
     image, _ = render(path)
     kd = np.array([0.5, 0.25, 0.125])
     cos_theta = -camera_directions(9, 9)[..., 2]  # the light sits at the eye: l = -d, n = +z
@@ -57,8 +58,8 @@ def test_inverse_square_falloff_divides_by_distance_squared(tmp_path, llvm):
     image, _ = render(write_scene(tmp_path, scene_xml(body, integrator=integrator)))
     kd = np.array([0.5, 0.25, 0.125])
     cos_theta = -camera_directions(9, 9)[..., 2]
-    distance = 10.0 / cos_theta                   # eye (= light) to the wall along each pixel ray
-    expected = 0.1 * kd + kd * 0.7 * (cos_theta / distance ** 2)[..., None]
+    distance = 10.0 / cos_theta  # eye (= light) to the wall along each pixel ray
+    expected = 0.1 * kd + kd * 0.7 * (cos_theta / distance**2)[..., None]
     assert np.allclose(image[4, 4], 0.1 * kd + 0.7 * kd / 100.0, rtol=1e-6, atol=0)
     assert np.allclose(image, expected, rtol=1e-5, atol=0)
 
@@ -68,11 +69,13 @@ def test_phong_highlight_peaks_where_mirrored_light_meets_the_eye(tmp_path, llvm
         <rgb name="specular_reflectance" value="1"/><float name="exponent" value="200"/></bsdf>"""
     light = '<emitter type="point"><point name="position" x="4" y="0" z="0"/></emitter>'
     width = 101
-    path = write_scene(tmp_path, scene_xml(WALL.format(bsdf=shiny) + light, width=width, height=1,
-                                           integrator='<rgb name="ambient" value="0"/>'))
+    path = write_scene(
+        tmp_path,
+        scene_xml(WALL.format(bsdf=shiny) + light, width=width, height=1, integrator='<rgb name="ambient" value="0"/>'),
+    )
     row = render(path)[0][0, :, 0]
     d = camera_directions(width, 1)[0]
-    p = d * (10.0 / -d[:, 2:3])                   # hit points on z = -10
+    p = d * (10.0 / -d[:, 2:3])  # hit points on z = -10
     n = np.array([0.0, 0.0, 1.0])
     l = np.array([4.0, 0.0, 0.0]) - p
     l /= np.linalg.norm(l, axis=1, keepdims=True)
@@ -123,32 +126,41 @@ def test_point_in_shadow_gets_ambient_only(tmp_path, llvm):
     image, scene = render(shadows_on)
     assert np.allclose(image[4, 4], 0.2 * 0.5, rtol=1e-6, atol=0)  # the sphere blocks the light
     assert scene.integrator().ray_counts()["shadow"] > 0
-    shadows_off = write_scene(tmp_path, scene_xml(
-        SHADOW_SET, integrator='<rgb name="ambient" value="0.2"/><boolean name="shadows" value="false"/>'),
-        name="off.xml")
+    shadows_off = write_scene(
+        tmp_path,
+        scene_xml(SHADOW_SET, integrator='<rgb name="ambient" value="0.2"/><boolean name="shadows" value="false"/>'),
+        name="off.xml",
+    )
     image, scene = render(shadows_off)
-    cos_theta = 8.0 / math.sqrt(8.0 ** 2 + 8.0 ** 2)  # light at (0, 8, -2) seen from (0, 0, -10)
+    cos_theta = 8.0 / math.sqrt(8.0**2 + 8.0**2)  # light at (0, 8, -2) seen from (0, 0, -10)
     assert np.allclose(image[4, 4], 0.2 * 0.5 + 0.5 * cos_theta, rtol=1e-6, atol=0)
     assert scene.integrator().ray_counts()["shadow"] == 0
 
 
 # ---- The integrator's loop, part by part ---------------------------------------------------------
 
+
 def test_a_resumed_branch_is_the_ray_that_was_kept_time_included(llvm):
     """keep pushes a child whole; resume brings back its origin, direction, time, throughput and
     depth, the last one kept first (it was rebuilt from origin and direction, time 0)."""
+    from whitted.integrators.whitted import Branch, TreeWalk, keep, resume
+
     import drjit as dr
     import mitsuba as mi
-
-    from whitted.integrators.whitted import Branch, TreeWalk, keep, resume
 
     def ray(z, time):
         return mi.Ray3f(mi.Point3f(0, 0, z), mi.Vector3f(0, 1, 0), time, mi.Color0f())
 
-    walk = TreeWalk(ray=ray(0.0, 0.0), throughput=mi.Color3f(1.0), depth=mi.UInt32(1, 2),
-                    radiance=mi.Color3f(0.0), active=mi.Bool(True, True),
-                    pending=[Branch(dr.zeros(mi.Ray3f, 2), mi.Color3f(0.0), mi.UInt32(0, 0)) for _ in range(3)],
-                    kept=mi.UInt32(0, 0), rays=[])
+    walk = TreeWalk(
+        ray=ray(0.0, 0.0),
+        throughput=mi.Color3f(1.0),
+        depth=mi.UInt32(1, 2),
+        radiance=mi.Color3f(0.0),
+        active=mi.Bool(True, True),
+        pending=[Branch(dr.zeros(mi.Ray3f, 2), mi.Color3f(0.0), mi.UInt32(0, 0)) for _ in range(3)],
+        kept=mi.UInt32(0, 0),
+        rays=[],
+    )
     keep(walk, Branch(ray(1.0, 0.25), mi.Color3f(0.5), mi.UInt32(2, 3)), mi.Bool(True, True))
     keep(walk, Branch(ray(2.0, 0.75), mi.Color3f(0.1), mi.UInt32(4, 4)), mi.Bool(False, True))  # lane 1 only
     assert list(walk.kept) == [1, 2]

@@ -46,9 +46,14 @@ REFUSED = {
     "globe.diffuse_reflectance.image.data": [(nan_image, "finite in every texel")],
 }
 NOT_OURS = ("image.to_uv",)  # Mitsuba's bitmap's own transform
-PLUGIN = {"shiny": "phong 'shiny'", "window": "passthrough 'window'", "window.nested": "phong",
-          "wall.diffuse_reflectance": "checker3d", "floor.diffuse_reflectance": "planar",
-          "globe.diffuse_reflectance": "spheremap"}
+PLUGIN = {
+    "shiny": "phong 'shiny'",
+    "window": "passthrough 'window'",
+    "window.nested": "phong",
+    "wall.diffuse_reflectance": "checker3d",
+    "floor.diffuse_reflectance": "planar",
+    "globe.diffuse_reflectance": "spheremap",
+}
 CASES = [(key, value, words) for key, refusals in REFUSED.items() for value, words in refusals]
 
 
@@ -100,8 +105,11 @@ def test_every_parameter_our_plugins_expose_has_its_refusals_tested(scene):
     import mitsuba as mi
 
     params = mi.traverse(scene)
-    exposed = {signature(params, key) for key in params.keys()
-               if key.split(".")[0] in ("shiny", "window", "wall", "floor", "globe") and not key.endswith(NOT_OURS)}
+    exposed = {
+        signature(params, key)
+        for key in params.keys()
+        if key.split(".")[0] in ("shiny", "window", "wall", "floor", "globe") and not key.endswith(NOT_OURS)
+    }
     # phong 4 (kd's value, ks, exponent, reflectivity), passthrough 1, checker3d 3, planar 3, spheremap 1
     assert len(exposed) == 12
     assert exposed == {signature(params, key) for key in REFUSED}
@@ -109,9 +117,9 @@ def test_every_parameter_our_plugins_expose_has_its_refusals_tested(scene):
 
 @pytest.mark.parametrize("key, value, words", CASES, ids=[ids(c) for c in CASES])
 def test_an_update_the_xml_would_refuse_is_refused_in_one_line_and_changes_nothing(key, value, words, scene):
-    import mitsuba as mi
-
     from whitted.plugin.params import PluginParameterError
+
+    import mitsuba as mi
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -121,8 +129,9 @@ def test_an_update_the_xml_would_refuse_is_refused_in_one_line_and_changes_nothi
     with pytest.raises(PluginParameterError) as refusal:
         params.update()
     message = str(refusal.value)
-    owner, name = next((owner, key[len(owner) + 1:]) for owner in sorted(PLUGIN, key=len, reverse=True)
-                       if key.startswith(owner + "."))
+    owner, name = next(
+        (owner, key[len(owner) + 1 :]) for owner in sorted(PLUGIN, key=len, reverse=True) if key.startswith(owner + ".")
+    )
     assert "\n" not in message and message.startswith(f"{PLUGIN[owner]}: parameter '")
     assert name.split(".")[0] in message and words in message, message
     np.testing.assert_array_equal(np.array(mi.traverse(scene)[key], dtype=np.float64), kept)
@@ -130,9 +139,9 @@ def test_an_update_the_xml_would_refuse_is_refused_in_one_line_and_changes_nothi
 
 
 def test_a_refused_update_leaves_the_plugin_open_to_a_good_one(scene):
-    import mitsuba as mi
-
     from whitted.plugin.params import PluginParameterError
+
+    import mitsuba as mi
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -150,9 +159,9 @@ def test_a_refused_update_leaves_the_plugin_open_to_a_good_one(scene):
 def test_a_transmittance_above_one_no_longer_renders_negative_pixels(scene):
     """The issue's case: clear_green.transmittance 1.5 was taken, and the image had negative
     pixels (1 - T < 0 on the nested surface)."""
-    import mitsuba as mi
-
     from whitted.plugin.params import PluginParameterError
+
+    import mitsuba as mi
 
     params = mi.traverse(scene)
     params["window.transmittance.value"] = mi.Color3f(1.5)
@@ -162,11 +171,11 @@ def test_a_transmittance_above_one_no_longer_renders_negative_pixels(scene):
 
 
 def test_scalar_rgb_refuses_and_restores_too(tmp_path, image_file):
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
     from whitted.plugin.params import PluginParameterError
+
+    import mitsuba as mi
 
     whitted.register("scalar_rgb")
     scene = load_file(write_scene(tmp_path, scene_xml(every_plugin(image_file, image_file), width=8, height=8)))
@@ -177,23 +186,33 @@ def test_scalar_rgb_refuses_and_restores_too(tmp_path, image_file):
     assert list(mi.traverse(scene)["shiny.reflectivity"]) == [float(np.float32(0.2))] * 3  # as loaded
 
 
-@pytest.mark.parametrize("key, value, xml", [
-    ("wall.diffuse_reflectance.color1", [0.1, 0.2, 0.9],
-     ('<rgb name="color1" value="0.6, 0.5, 0.3"/>', '<rgb name="color1" value="0.1, 0.2, 0.9"/>')),
-    ("shiny.reflectivity", [0.9, 0.3, 0.1],
-     ('<rgb name="reflectivity" value="0.2"/>', '<rgb name="reflectivity" value="0.9, 0.3, 0.1"/>')),
-])
-def test_in_a_spectral_variant_an_update_is_upsampled_again_as_a_fresh_load_would(key, value, xml, tmp_path,
-                                                                                   image_file):
+@pytest.mark.parametrize(
+    "key, value, xml",
+    [
+        (
+            "wall.diffuse_reflectance.color1",
+            [0.1, 0.2, 0.9],
+            ('<rgb name="color1" value="0.6, 0.5, 0.3"/>', '<rgb name="color1" value="0.1, 0.2, 0.9"/>'),
+        ),
+        (
+            "shiny.reflectivity",
+            [0.9, 0.3, 0.1],
+            ('<rgb name="reflectivity" value="0.2"/>', '<rgb name="reflectivity" value="0.9, 0.3, 0.1"/>'),
+        ),
+    ],
+)
+def test_in_a_spectral_variant_an_update_is_upsampled_again_as_a_fresh_load_would(
+    key, value, xml, tmp_path, image_file
+):
     """Our plugins keep the RGB the user wrote (what mi.traverse shows in every variant) and
     upsample it again on each update. Measured: the updated render equals the fresh load's
     exactly (16x16, 4 spp)."""
     import warnings
 
-    import mitsuba as mi
-
     import whitted
     from whitted import load_file
+
+    import mitsuba as mi
 
     whitted.register("llvm_ad_spectral")
     text = scene_xml(every_plugin(image_file, image_file), width=16, height=16)

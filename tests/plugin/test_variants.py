@@ -40,9 +40,9 @@ def quiet_load(path, overrides=None, **kwargs):
 
 def rendered(variant: str, path=BRIEF, integrator=None, **overrides) -> np.ndarray:
     """The image of ``path`` in ``variant`` (float64, its channels as the film gives them)."""
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     whitted.register(variant)
     mi.set_log_level(mi.LogLevel.Error)  # mono films say they develop luminance
@@ -96,10 +96,18 @@ def test_the_brief_in_llvm_ad_spectral_is_within_the_stated_ciede2000_of_its_rgb
 # Changes the bound must see (measured: red sphere turned green: p99 29.2; a warmer light
 # (1, 0.9, 0.8): mean 1.89).
 CAUGHT = {
-    "the red sphere turned green": {"kd": ('<rgb name="diffuse_reflectance" value="0.9, 0.1, 0.1"/>',
-                                           '<rgb name="diffuse_reflectance" value="0.1, 0.9, 0.1"/>')},
-    "a warmer light": {"light": ('<default name="light_intensity" value="1"/>',
-                                 '<default name="light_intensity" value="1, 0.9, 0.8"/>')},
+    "the red sphere turned green": {
+        "kd": (
+            '<rgb name="diffuse_reflectance" value="0.9, 0.1, 0.1"/>',
+            '<rgb name="diffuse_reflectance" value="0.1, 0.9, 0.1"/>',
+        )
+    },
+    "a warmer light": {
+        "light": (
+            '<default name="light_intensity" value="1"/>',
+            '<default name="light_intensity" value="1, 0.9, 0.8"/>',
+        )
+    },
 }
 
 
@@ -130,16 +138,26 @@ def test_mono_renders_the_luminance_of_the_rgb_render():
 
 # ---- 1. Our colours, upsampled as Mitsuba's own ------------------------------------------------
 
+
 def one_surface_scene(bsdf: dict, integrator: dict, light: bool = False, spp: int = 256) -> dict:
     """A 2x2 camera looking at a plane that fills its view, a metre away, facing it."""
     import mitsuba as mi
 
-    scene = {"type": "scene", "integrator": integrator,
-             "sensor": {"type": "perspective", "fov": 10,
-                        "film": {"type": "hdrfilm", "width": 2, "height": 2, "rfilter": {"type": "box"}},
-                        "sampler": {"type": "stratified", "sample_count": spp}},  # jittered
-             "plane": {"type": "rectangle", "bsdf": bsdf,
-                       "to_world": mi.ScalarTransform4f().translate([0, 0, 1]).rotate([0, 1, 0], 180)}}
+    scene = {
+        "type": "scene",
+        "integrator": integrator,
+        "sensor": {
+            "type": "perspective",
+            "fov": 10,
+            "film": {"type": "hdrfilm", "width": 2, "height": 2, "rfilter": {"type": "box"}},
+            "sampler": {"type": "stratified", "sample_count": spp},
+        },  # jittered
+        "plane": {
+            "type": "rectangle",
+            "bsdf": bsdf,
+            "to_world": mi.ScalarTransform4f().translate([0, 0, 1]).rotate([0, 1, 0], 180),
+        },
+    }
     if light:  # white light: an <rgb> intensity (a spectral variant's d65; a float would be flat)
         scene["light"] = {"type": "point", "position": [0, 0, 0], "intensity": {"type": "rgb", "value": [1.0] * 3}}
     return scene
@@ -152,18 +170,29 @@ WHITE_AMBIENT = {"type": "whitted", "ambient": 1.0, "shadows": False}
 SURFACES = {
     "checker3d colours under white ambient light": (
         {"type": "phong", **NONE, "diffuse_reflectance": {"type": "checker3d", "color0": COLOUR, "color1": COLOUR}},
-        WHITE_AMBIENT, False),
+        WHITE_AMBIENT,
+        False,
+    ),
     "phong kd under white ambient light": (
-        {"type": "phong", **NONE, "diffuse_reflectance": COLOUR}, WHITE_AMBIENT, False),
+        {"type": "phong", **NONE, "diffuse_reflectance": COLOUR},
+        WHITE_AMBIENT,
+        False,
+    ),
     "phong reflectivity mirroring a white background": (
         {"type": "phong", **NONE, "diffuse_reflectance": 0.0, "reflectivity": COLOUR},
-        {"type": "whitted", "ambient": 0.0, "background": 1.0}, False),
+        {"type": "whitted", "ambient": 0.0, "background": 1.0},
+        False,
+    ),
     "passthrough transmittance before a white background": (
         {"type": "passthrough", "transmittance": COLOUR, "bsdf": {"type": "phong", "diffuse_reflectance": 0.0, **NONE}},
-        {"type": "whitted", "ambient": 0.0, "background": 1.0}, False),
+        {"type": "whitted", "ambient": 0.0, "background": 1.0},
+        False,
+    ),
     "phong ks, the highlight of a white light": (
         {"type": "phong", "diffuse_reflectance": 0.0, "specular_reflectance": COLOUR, "exponent": 1.0},
-        {"type": "whitted", "ambient": 0.0}, True),
+        {"type": "whitted", "ambient": 0.0},
+        True,
+    ),
 }
 
 
@@ -175,9 +204,9 @@ def test_our_colours_under_white_light_develop_to_their_rgb_or_its_luminance(sur
     Measured at 256 jittered spp: within 3.9e-4 of the rgb render (the highlight's pixels are
     not COLOUR, n.l and r.v below 1 off the axis: the same in rgb); mono: its luminance, within
     7.6e-7."""
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     bsdf, integrator, light = SURFACES[surface]
     whitted.register("llvm_ad_rgb")
@@ -203,19 +232,25 @@ INTEGRATORS = {
     "prb": {"type": "prb"},
 }
 VARIANTS = ["llvm_ad_spectral", "llvm_ad_mono", "scalar_spectral", "scalar_rgb"]
-CASES = [(variant, name) for variant in VARIANTS for name in INTEGRATORS
-         if not (variant.startswith("scalar") and name == "prb")]  # prb is a JIT integrator
+CASES = [
+    (variant, name)
+    for variant in VARIANTS
+    for name in INTEGRATORS
+    if not (variant.startswith("scalar") and name == "prb")
+]  # prb is a JIT integrator
 
 
 @pytest.fixture(scope="module")
 def rgb_references() -> dict:
-    return {name: rendered("llvm_ad_rgb", integrator=spec, width=8, height=8, spp=16)
-            for name, spec in INTEGRATORS.items()}
+    return {
+        name: rendered("llvm_ad_rgb", integrator=spec, width=8, height=8, spp=16) for name, spec in INTEGRATORS.items()
+    }
 
 
 @pytest.mark.parametrize("variant, name", CASES, ids=[f"{v}-{n}" for v, n in CASES])
 def test_the_brief_renders_finite_and_close_to_rgb_under_every_integrator_in_every_variant(
-        variant, name, rgb_references):
+    variant, name, rgb_references
+):
     """Every plugin of the brief (phong, passthrough, checker3d, planar, spheremap) under our
     integrator and Mitsuba's, 8x8 at 16 spp. Measured: the mean luminance within 2.4 % of the
     rgb render's (aov's albedo in spectral; 2.0 % path in scalar_rgb, another sampler), bound 6 %."""
@@ -249,9 +284,9 @@ def test_scenes_of_mitsubas_own_plugins_render_with_whitted_in_spectral_and_mono
 def test_passthrough_samples_its_nested_bsdf_in_scalar_rgb():
     """scalar_rgb's Float is a Python float, which dr.one_minus_epsilon() refused (TypeError
     under path, direct and volpath: issue 18)."""
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     whitted.register("scalar_rgb")
     bsdf = mi.load_dict({"type": "passthrough", "transmittance": 0.5}, parallel=False)
@@ -264,9 +299,15 @@ def test_passthrough_samples_its_nested_bsdf_in_scalar_rgb():
 
 # ---- 1. What is refused, in one line ------------------------------------------------------------
 
-@pytest.mark.parametrize("variant, instead", [("llvm_ad_spectral_polarized", "llvm_ad_spectral"),
-                                              ("scalar_spectral_polarized", "scalar_spectral"),
-                                              ("llvm_ad_mono_polarized", "llvm_ad_mono")])
+
+@pytest.mark.parametrize(
+    "variant, instead",
+    [
+        ("llvm_ad_spectral_polarized", "llvm_ad_spectral"),
+        ("scalar_spectral_polarized", "scalar_spectral"),
+        ("llvm_ad_mono_polarized", "llvm_ad_mono"),
+    ],
+)
 def test_a_polarised_variant_is_refused_in_one_line_with_the_variant_to_use(variant, instead):
     from whitted.errors import WhittedError
     from whitted.plugin.variant import check
@@ -286,10 +327,10 @@ def test_every_unpolarised_variant_is_accepted(variant):
 
 
 def test_a_cuda_variant_without_a_gpu_is_refused_with_the_llvm_and_scalar_ones_to_use():
-    import drjit as dr
-
     from whitted.errors import WhittedError
     from whitted.plugin.variant import check
+
+    import drjit as dr
 
     if dr.has_backend(dr.JitBackend.CUDA):
         pytest.skip("this machine has a CUDA GPU")
@@ -329,9 +370,9 @@ ORTHOGRAPHIC = """<scene version="3.0.0">
 
 def test_an_orthographic_camera_casts_width_x_height_x_spp_camera_rays(tmp_path, llvm):
     """Its rays share one direction (ray.d has width 1); the lanes are the widest field's."""
-    import mitsuba as mi
-
     from whitted import load_file
+
+    import mitsuba as mi
 
     scene = load_file(write_scene(tmp_path, ORTHOGRAPHIC))
     image = np.array(mi.render(scene))
@@ -342,19 +383,21 @@ def test_an_orthographic_camera_casts_width_x_height_x_spp_camera_rays(tmp_path,
 
 # ---- 5. One name per ray kind -------------------------------------------------------------------
 
-def test_ray_counts_and_the_statistics_line_name_each_kind_alike(llvm):
-    import mitsuba as mi
 
+def test_ray_counts_and_the_statistics_line_name_each_kind_alike(llvm):
     from whitted.raykinds import RayKind
     from whitted.render.stats import RenderStats
+
+    import mitsuba as mi
 
     scene = quiet_load(SCENES / "stages" / "10_transparent.xml", {"width": 8, "height": 8, "spp": 1})
     mi.render(scene)
     counts = scene.integrator().ray_counts()
     assert list(counts) == [kind.key for kind in RayKind] == [kind.label for kind in RayKind]
     assert counts["passthrough"] > 0
-    line = RenderStats(width=8, height=8, spp=1, engine="llvm_ad_rgb", load_s=0, compile_s=0,
-                       render_s=1, rays=counts).line()
+    line = RenderStats(
+        width=8, height=8, spp=1, engine="llvm_ad_rgb", load_s=0, compile_s=0, render_s=1, rays=counts
+    ).line()
     assert f"passthrough {counts['passthrough']}" in line and "pass-through" not in line
 
 
@@ -371,9 +414,9 @@ PYTHON_WAY_OUT = "mi.render(scene, integrator=mi.load_dict({'type': 'volpath'}))
 
 
 def medium_scene(tmp_path, variant):
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     whitted.register(variant)
     return mi.load_file(str(write_scene(tmp_path, MEDIUM)), parallel=False)  # as a Python user loads it
@@ -383,9 +426,9 @@ def test_inside_mi_render_a_jit_variant_wraps_the_refusal_which_is_its_cause(tmp
     """Dr.Jit 1.5's custom operation (mi.render's) raises its own RuntimeError for whatever the
     integrator raises (measured for RuntimeError and Exception subclasses, ValueError, TypeError,
     KeyboardInterrupt, SystemExit): the reason is the cause, in Python's words."""
-    import mitsuba as mi
-
     from whitted.integrators.effects import Refusal
+
+    import mitsuba as mi
 
     scene = medium_scene(tmp_path, "llvm_ad_rgb")
     with pytest.raises(RuntimeError) as error:
@@ -397,9 +440,9 @@ def test_inside_mi_render_a_jit_variant_wraps_the_refusal_which_is_its_cause(tmp
 
 
 def test_in_a_scalar_variant_mi_render_raises_the_refusal_itself(tmp_path):
-    import mitsuba as mi
-
     from whitted.integrators.effects import Refusal
+
+    import mitsuba as mi
 
     scene = medium_scene(tmp_path, "scalar_rgb")
     with pytest.raises(Refusal, match="participating media") as refusal:

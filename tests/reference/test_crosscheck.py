@@ -23,15 +23,16 @@ import math
 import re
 from pathlib import Path
 
+from whitted.images.save import save_render
+from whitted.images.textures import read_texture
+from whitted.render import render_file
+from whitted.tools.compare import compare_images, write_heat_map
+
 import numpy as np
 import pytest
 
-from whitted.tools.compare import compare_images, write_heat_map
-from whitted.images.textures import read_texture
-from whitted.images.save import save_render
-from whitted.render import render_file
-
 from conftest import ROOT  # noqa: E402  (the repository root)
+
 SCENES = ROOT / "scenes"
 FAILURES = ROOT / "out" / "test-failures" / "crosscheck"
 SIZE = 64
@@ -56,11 +57,11 @@ SCENE_FILES = [path for path in ALL_SCENE_FILES if path not in MITSUBA_SCENE_FIL
 # and the 99th percentile are bounded at 2-3 times what is measured. Each sensitivity change below
 # breaks all five bounds: by 1.9x to 80x, except flip_mean for the ior change (1.3x, not asserted).
 TOLERANCES = {
-    "mean_abs": 5e-4,        # measured <= 1.9e-4
+    "mean_abs": 5e-4,  # measured <= 1.9e-4
     "frac_over_0_01": 0.0075,  # 0.75 % = 31 pixels of 4096; measured <= 0.34 % (14 pixels)
-    "flip_mean": 5e-3,       # measured <= 2.6e-3
-    "de2000_mean": 0.05,     # measured <= 0.022 (1 is a just-noticeable difference)
-    "de2000_p99": 0.5,       # measured <= 0.18: 99 % of the pixels differ far below visibility
+    "flip_mean": 5e-3,  # measured <= 2.6e-3
+    "de2000_mean": 0.05,  # measured <= 0.022 (1 is a just-noticeable difference)
+    "de2000_p99": 0.5,  # measured <= 0.18: 99 % of the pixels differ far below visibility
 }
 # Ray counts: the same spawn offsets decide whether a few rays near a silhouette or a shadow edge
 # hit (brief.xml: shadow 17871 against 17864; pass-through 200 against 198 in stage 10). Camera
@@ -74,8 +75,7 @@ UNDEFINED_COUNTS = {"hard/light_on_surface": {"shadow"}}
 
 def violations(metrics: dict) -> list[str]:
     """The tolerances that ``metrics`` break (empty: the engines agree)."""
-    out = [f"{key} {metrics[key]:.3g} >= {limit:g}" for key, limit in TOLERANCES.items()
-           if not metrics[key] < limit]
+    out = [f"{key} {metrics[key]:.3g} >= {limit:g}" for key, limit in TOLERANCES.items() if not metrics[key] < limit]
     if metrics["nonfinite"]:
         out.append(f"{metrics['nonfinite']} NaN/inf pixels")
     return out
@@ -114,6 +114,7 @@ def rendered(path: Path, engine: str):
 
 # ---- 1. Every scene: both engines agree --------------------------------------------------------
 
+
 def test_scenes_are_found():
     assert (SCENES / "brief.xml") in SCENE_FILES
     assert len([p for p in SCENE_FILES if p.parent.name == "stages"]) >= 13
@@ -138,8 +139,10 @@ def test_engines_agree(path):
     if broken or rays:
         folder = save_case(scene_id(path), mitsuba, reference)
         summary = ", ".join(f"{k} {metrics[k]:.3g}" for k in TOLERANCES)
-        pytest.fail(f"{scene_id(path)}: the engines disagree: {'; '.join(broken + rays)} "
-                    f"({summary}); images and FLIP map saved in {folder}")
+        pytest.fail(
+            f"{scene_id(path)}: the engines disagree: {'; '.join(broken + rays)} "
+            f"({summary}); images and FLIP map saved in {folder}"
+        )
 
 
 @pytest.mark.parametrize("path", MITSUBA_SCENE_FILES, ids=scene_id)
@@ -155,8 +158,10 @@ def test_the_reference_refuses_in_one_line_what_it_does_not_model(path):
 def test_every_scene_the_reference_refuses_is_checked_against_mitsubas_integrators():
     """Each scene of scenes/mitsuba/ is named (by its file name) in a test file that checks it
     against Mitsuba's own integrators: no shipped scene goes unchecked."""
-    checks = "".join((ROOT / "tests" / "integrators" / name).read_text()
-                     for name in ("test_against_mitsuba.py", "test_mitsuba_hard_cases.py"))
+    checks = "".join(
+        (ROOT / "tests" / "integrators" / name).read_text()
+        for name in ("test_against_mitsuba.py", "test_mitsuba_hard_cases.py")
+    )
     unchecked = [scene_id(path) for path in MITSUBA_SCENE_FILES if path.stem not in checks]
     assert MITSUBA_SCENE_FILES and not unchecked, unchecked
 
@@ -165,15 +170,26 @@ def test_every_scene_the_reference_refuses_is_checked_against_mitsubas_integrato
 
 CHANGES = {
     # name: (text in brief.xml, replacement, metrics that must exceed their tolerance)
-    "light_moved_1_unit": ('<default name="light_x" value="15"/>', '<default name="light_x" value="16"/>',
-                           ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99")),
-    "glass_ior_1.45": ('<default name="ior" value="1.5"/>', '<default name="ior" value="1.45"/>',
-                       ("mean_abs", "frac_over_0_01", "de2000_mean", "de2000_p99")),
-    "checker_floor": ('<string name="rounding" value="trunc"/>', '<string name="rounding" value="floor"/>',
-                      ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99")),
-    "globe_mitsuba_uv": ('<texture type="spheremap" name="diffuse_reflectance">',
-                         '<texture type="bitmap" name="diffuse_reflectance">',
-                         ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99")),
+    "light_moved_1_unit": (
+        '<default name="light_x" value="15"/>',
+        '<default name="light_x" value="16"/>',
+        ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99"),
+    ),
+    "glass_ior_1.45": (
+        '<default name="ior" value="1.5"/>',
+        '<default name="ior" value="1.45"/>',
+        ("mean_abs", "frac_over_0_01", "de2000_mean", "de2000_p99"),
+    ),
+    "checker_floor": (
+        '<string name="rounding" value="trunc"/>',
+        '<string name="rounding" value="floor"/>',
+        ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99"),
+    ),
+    "globe_mitsuba_uv": (
+        '<texture type="spheremap" name="diffuse_reflectance">',
+        '<texture type="bitmap" name="diffuse_reflectance">',
+        ("mean_abs", "frac_over_0_01", "flip_mean", "de2000_mean", "de2000_p99"),
+    ),
 }
 
 
@@ -198,10 +214,12 @@ def test_cross_check_catches(change, side, tmp_path):
     reference, mitsuba = (changed, other) if side == "reference" else (other, changed)
     metrics = compare_images(reference, mitsuba)
     _RENDERS.pop((str(changed_path), side))
-    missed = [f"{key} {metrics[key]:.3g} < {TOLERANCES[key]:g}" for key in affected
-              if not metrics[key] > TOLERANCES[key]]
-    assert not missed, (f"brief.xml with {change} on the {side} side: the cross-check would not see it: "
-                        f"{', '.join(missed)}")
+    missed = [
+        f"{key} {metrics[key]:.3g} < {TOLERANCES[key]:g}" for key in affected if not metrics[key] > TOLERANCES[key]
+    ]
+    assert not missed, (
+        f"brief.xml with {change} on the {side} side: the cross-check would not see it: {', '.join(missed)}"
+    )
     assert violations(metrics)
 
 
@@ -218,18 +236,25 @@ def test_the_modified_copy_renders_like_the_original(tmp_path):
 # film, one ray per pixel through its centre (stages 01-11 have spp 1). The geometry below is read
 # off the stage files (checked against their text, so a change to make_scenes.py says so here).
 
-LIGHT = np.array([15.0, 20.0, -20.0])        # point light, intensity 1, no falloff
+LIGHT = np.array([15.0, 20.0, -20.0])  # point light, intensity 1, no falloff
 FLOOR_Y, FLOOR_X, FLOOR_Z = -15.0, (-25.0, 25.0), (-200.0, -10.0)
 BIG = (np.array([-3.0, -2.0, -120.0]), 13.0)
 RED = (np.array([-19.0, -11.0, -95.0]), 4.0)
 CUBE = (np.array([13.0, -11.0, -95.0]), 4.0 * math.sqrt(3.0))  # the cube's bounding sphere
-GEOMETRY_TEXT = ('<float name="fov" value="40"/>', '<lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>',
-                 '<default name="light_x" value="15"/>', '<default name="light_y" value="20"/>',
-                 '<default name="light_z" value="-20"/>', '<default name="light_intensity" value="1"/>',
-                 '<scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>',
-                 '<point name="center" x="-3" y="-2" z="-120"/>', '<float name="radius" value="13"/>',
-                 '<point name="center" x="-19" y="-11" z="-95"/>', '<float name="radius" value="4"/>')
-MARGIN = 0.5   # world units by which a chosen ray clears (or cuts into) every object
+GEOMETRY_TEXT = (
+    '<float name="fov" value="40"/>',
+    '<lookat origin="0, 0, 0" target="0, -0.22, -1" up="0, 1, 0"/>',
+    '<default name="light_x" value="15"/>',
+    '<default name="light_y" value="20"/>',
+    '<default name="light_z" value="-20"/>',
+    '<default name="light_intensity" value="1"/>',
+    '<scale x="25" y="95" z="1"/> <rotate x="1" angle="-90"/> <translate x="0" y="-15" z="-105"/>',
+    '<point name="center" x="-3" y="-2" z="-120"/>',
+    '<float name="radius" value="13"/>',
+    '<point name="center" x="-19" y="-11" z="-95"/>',
+    '<float name="radius" value="4"/>',
+)
+MARGIN = 0.5  # world units by which a chosen ray clears (or cuts into) every object
 MI_TOL = 1e-5  # float32: a direct hit's value is good to ~1e-6 (measured <= 1.1e-6)
 REF_TOL = 1e-9  # float64: measured <= 1e-12
 
@@ -241,7 +266,7 @@ def stage(number: int) -> Path:
         if number == 1 and "light_" in snippet:
             continue  # stage 01 has no light
         assert snippet in text, f"{path.name} changed ({snippet!r} not found): update the hand computations"
-    assert f'<default name="spp" value="1"/>' in text
+    assert '<default name="spp" value="1"/>' in text
     return path
 
 
@@ -254,7 +279,7 @@ def camera_rays(size: int = SIZE) -> np.ndarray:
     half = math.tan(math.radians(40.0) / 2)
     centres = (np.arange(size) + 0.5) / size
     fx, fy = np.meshgrid(centres, centres)  # film x to the right, film y downward
-    d = (forward + ((1 - 2 * fx) * half)[..., None] * left + ((1 - 2 * fy) * half)[..., None] * up)
+    d = forward + ((1 - 2 * fx) * half)[..., None] * left + ((1 - 2 * fy) * half)[..., None] * up
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
 
 
@@ -329,7 +354,8 @@ def check_pixels(number: int, found, name: str, mi_tol=MI_TOL, ref_tol=REF_TOL):
         assert error[worst] <= tol, (
             f"stage {number:02d} {name}: {int(np.sum(error > tol))} of {len(found)} pixels off; worst "
             f"(row {rows[worst]}, col {cols[worst]}): {engine} gives {image[rows[worst], cols[worst]]}, "
-            f"by hand {expected[worst]} (tolerance {tol:g})")
+            f"by hand {expected[worst]} (tolerance {tol:g})"
+        )
 
 
 ORIGIN = np.zeros(3)
@@ -383,6 +409,7 @@ def test_stage_02_lambert():
 
 def test_stage_03_highlight():
     """ks max(0, r.v)^50 on the red sphere, at the pixels with the strongest highlight."""
+
     def phong(d):
         hit = sphere_point(d, RED, [BIG])
         if hit is None:
@@ -488,9 +515,13 @@ def test_stage_07_mirror_reflects_the_floor():
 
 # ---- 4. Small scenes of what the shipped ones do not show -----------------------------------
 
-def small_scene(body: str, camera: str = '<float name="fov" value="40"/>',
-                lookat: str = 'origin="0, 0, 0" target="0, 0, -1" up="0, 1, 0"',
-                defaults: str = "") -> str:
+
+def small_scene(
+    body: str,
+    camera: str = '<float name="fov" value="40"/>',
+    lookat: str = 'origin="0, 0, 0" target="0, 0, -1" up="0, 1, 0"',
+    defaults: str = "",
+) -> str:
     return f"""<scene version="3.0.0">
     <default name="width" value="24"/><default name="height" value="18"/>{defaults}
     <integrator type="whitted"/>
@@ -506,35 +537,51 @@ def small_scene(body: str, camera: str = '<float name="fov" value="40"/>',
 
 
 SPHERE = '<shape type="sphere"><point name="center" x="0.4" y="0" z="-3"/><float name="radius" value="0.7"/>{}</shape>'
-WALL = ('<shape type="rectangle"><transform name="to_world"><scale value="2"/><translate z="-5"/></transform>'
-        '{}</shape>')
-TEXTURED = ('<bsdf type="phong"><texture type="spheremap" name="diffuse_reflectance">'
-            '<string name="filename" value="{}"/></texture></bsdf>')
+WALL = '<shape type="rectangle"><transform name="to_world"><scale value="2"/><translate z="-5"/></transform>{}</shape>'
+TEXTURED = (
+    '<bsdf type="phong"><texture type="spheremap" name="diffuse_reflectance">'
+    '<string name="filename" value="{}"/></texture></bsdf>'
+)
 SMALL_SCENES = {
     # twosided was refused (Mitsuba 3.9 names its class TwoSidedBRDF, not TwoSided)
-    "twosided_diffuse": small_scene(SPHERE.format('<bsdf type="twosided"><bsdf type="diffuse">'
-                                                  '<rgb name="reflectance" value="0.2, 0.6, 0.3"/></bsdf></bsdf>')
-                                    + WALL.format('<bsdf type="diffuse"/>')),
-    "twosided_conductor": small_scene(SPHERE.format('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>')
-                                      + WALL.format('<bsdf type="diffuse"/>')),
+    "twosided_diffuse": small_scene(
+        SPHERE.format(
+            '<bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.6, 0.3"/></bsdf></bsdf>'
+        )
+        + WALL.format('<bsdf type="diffuse"/>')
+    ),
+    "twosided_conductor": small_scene(
+        SPHERE.format('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>') + WALL.format('<bsdf type="diffuse"/>')
+    ),
     # Mitsuba's diffuse and conductor are one-sided: seen from behind, a diffuse wall is lit by
     # its ambient only and a conductor reflects nothing (the wall faces away from the camera)
     "one_sided_from_behind": small_scene(
         SPHERE.format('<bsdf type="conductor"/><boolean name="flip_normals" value="true"/>')
-        + WALL.format('<bsdf type="diffuse"/>').replace('<translate z="-5"/>', '<rotate y="1" angle="180"/><translate z="-5"/>')),
+        + WALL.format('<bsdf type="diffuse"/>').replace(
+            '<translate z="-5"/>', '<rotate y="1" angle="180"/><translate z="-5"/>'
+        )
+    ),
     # planar without min / max: the plugin's (0, 0) and (1, 1) (the reference crashed)
-    "planar_defaults": small_scene(WALL.format(
-        f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
-        f'<string name="filename" value="{SCENES / "textures" / "floor.png"}"/></texture></bsdf>')),
+    "planar_defaults": small_scene(
+        WALL.format(
+            f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
+            f'<string name="filename" value="{SCENES / "textures" / "floor.png"}"/></texture></bsdf>'
+        )
+    ),
     # a lookat without up: Mitsuba makes one (the reference failed on it)
-    "lookat_without_up": small_scene(SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'),
-                                     lookat='origin="0, 0, 0" target="0, 0, -1"'),
+    "lookat_without_up": small_scene(
+        SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'),
+        lookat='origin="0, 0, 0" target="0, 0, -1"',
+    ),
     # no fov: Mitsuba's 50 mm lens along the diagonal (the reference took 39.3 degrees across)
-    "default_fov": small_scene(SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'),
-                               camera=""),
+    "default_fov": small_scene(
+        SPHERE.format('<bsdf type="diffuse"/>') + WALL.format('<bsdf type="diffuse"/>'), camera=""
+    ),
     # a <default> whose name starts another's: $w must not eat into $width
-    "prefix_defaults": small_scene(SPHERE.format('<bsdf type="diffuse"><rgb name="reflectance" value="$w"/></bsdf>'),
-                                   defaults='<default name="w" value="0.8"/>'),
+    "prefix_defaults": small_scene(
+        SPHERE.format('<bsdf type="diffuse"><rgb name="reflectance" value="$w"/></bsdf>'),
+        defaults='<default name="w" value="0.8"/>',
+    ),
 }
 
 
@@ -578,10 +625,15 @@ def test_engines_agree_on_every_kind_of_texture_file(kind, tmp_path):
     with Image.open(texture) as image:
         assert image.mode == {"jpeg": "RGB", "png16": "I;16", "palette": "P"}[kind]
     path = tmp_path / "textured.xml"
-    path.write_text(small_scene(WALL.format(
-        f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
-        f'<point name="min" x="-2" y="-2" z="0"/><point name="max" x="2" y="2" z="0"/>'
-        f'<string name="filename" value="{texture}"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>')))
+    path.write_text(
+        small_scene(
+            WALL.format(
+                f'<bsdf type="phong"><texture type="planar" name="diffuse_reflectance"><string name="axes" value="xy"/>'
+                f'<point name="min" x="-2" y="-2" z="0"/><point name="max" x="2" y="2" z="0"/>'
+                f'<string name="filename" value="{texture}"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>'
+            )
+        )
+    )
     mitsuba, _ = render_file(path, engine="mitsuba", variant=VARIANT)
     reference, _ = render_file(path, engine="reference")
     assert np.std(reference) > 0.01

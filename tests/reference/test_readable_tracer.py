@@ -20,11 +20,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-import pytest
-
-from conftest import SCENES, scene_xml, write_scene
-from test_crosscheck import TOLERANCES, violations  # the reference-vs-Mitsuba tolerances
 from whitted.errors import WhittedError
 from whitted.reference import read_scene, readable
 from whitted.reference import render as reference_render
@@ -32,6 +27,12 @@ from whitted.reference import trace as reference_trace
 from whitted.reference.readable import Vec
 from whitted.render import render_file
 from whitted.tools.compare import compare_images
+
+import numpy as np
+import pytest
+from test_crosscheck import violations  # the reference-vs-Mitsuba tolerances
+
+from conftest import SCENES, scene_xml, write_scene
 
 SIZE = 24
 STAGES = sorted((SCENES / "stages").glob("*.xml"))
@@ -56,11 +57,13 @@ def assert_agrees_with_reference(image, reference, name):
     assert np.std(reference) > 0.01, f"{name}: the scene renders (almost) flat: it tests nothing"
     error = np.abs(image - reference).max(axis=2)
     off = int((error > TIGHT).sum())
-    assert off <= GRAZING_PIXELS, (f"{name}: {off} pixels differ from the reference by more than "
-                                   f"{TIGHT:g} (max {error.max():.3g})")
+    assert off <= GRAZING_PIXELS, (
+        f"{name}: {off} pixels differ from the reference by more than {TIGHT:g} (max {error.max():.3g})"
+    )
 
 
 # ---- Every stage: the numpy reference and Mitsuba ----------------------------------------------
+
 
 def test_every_stage_is_found():
     assert len(STAGES) >= 13
@@ -83,13 +86,11 @@ def test_readable_tracer_matches_mitsuba(path):
 
 # ---- What the stages do not show, against the reference ---------------------------------------
 
-LIGHT = ('<emitter type="point"><point name="position" x="2" y="3" z="1"/>'
-         '<rgb name="intensity" value="2"/></emitter>')
+LIGHT = '<emitter type="point"><point name="position" x="2" y="3" z="1"/><rgb name="intensity" value="2"/></emitter>'
 
 
 def shape(kind: str, transform: str, bsdf: str, extra: str = "") -> str:
-    return (f'<shape type="{kind}"><transform name="to_world">{transform}</transform>'
-            f'{bsdf}{extra}</shape>')
+    return f'<shape type="{kind}"><transform name="to_world">{transform}</transform>{bsdf}{extra}</shape>'
 
 
 def wall(bsdf, turn=""):  # 6 x 6 at z = -6, facing the camera (turned away: turn 180 degrees)
@@ -101,8 +102,11 @@ def floor(bsdf):  # y = -1
 
 
 def cube(bsdf):  # turned so that three faces show
-    return shape("cube", '<scale value="0.6"/><rotate y="1" angle="35"/><rotate x="1" angle="20"/>'
-                         '<translate x="-0.8" z="-4"/>', bsdf)
+    return shape(
+        "cube",
+        '<scale value="0.6"/><rotate y="1" angle="35"/><rotate x="1" angle="20"/><translate x="-0.8" z="-4"/>',
+        bsdf,
+    )
 
 
 def ball(bsdf, extra=""):
@@ -110,38 +114,54 @@ def ball(bsdf, extra=""):
 
 
 def phong(kd):
-    return (f'<bsdf type="phong"><rgb name="diffuse_reflectance" value="{kd}"/>'
-            '<rgb name="reflectivity" value="0.3"/></bsdf>')
+    return (
+        f'<bsdf type="phong"><rgb name="diffuse_reflectance" value="{kd}"/>'
+        '<rgb name="reflectivity" value="0.3"/></bsdf>'
+    )
 
 
 def bitmap(name, filter_type="bilinear"):  # at the shape's own uv
-    return (f'<bsdf type="phong"><texture type="bitmap" name="diffuse_reflectance">'
-            f'<string name="filename" value="{SCENES / "textures" / name}"/>'
-            f'<string name="filter_type" value="{filter_type}"/></texture></bsdf>')
+    return (
+        f'<bsdf type="phong"><texture type="bitmap" name="diffuse_reflectance">'
+        f'<string name="filename" value="{SCENES / "textures" / name}"/>'
+        f'<string name="filter_type" value="{filter_type}"/></texture></bsdf>'
+    )
 
 
 FLIPPED = '<boolean name="flip_normals" value="true"/>'
 TINTED = '<string name="shadow_mode" value="tinted"/>'
 SCENES_NOT_IN_THE_STAGES = {  # name: (shapes, integrator parameters)
     "cube_shape": (cube(phong("0.9, 0.5, 0.1")) + wall(phong("0.4, 0.6, 0.8")), ""),
-    "conductor_and_diffuse": (ball('<bsdf type="conductor"/>') + floor('<bsdf type="diffuse"/>')
-                              + wall('<bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.3"/></bsdf>'),
-                              ""),
+    "conductor_and_diffuse": (
+        ball('<bsdf type="conductor"/>')
+        + floor('<bsdf type="diffuse"/>')
+        + wall('<bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.3"/></bsdf>'),
+        "",
+    ),
     "conductor_from_behind": (ball('<bsdf type="conductor"/>', FLIPPED) + floor(phong("0.8, 0.8, 0.3")), ""),
     "diffuse_from_behind_and_twosided": (
         wall('<bsdf type="diffuse"/>', turn='<rotate y="1" angle="180"/>')
-        + ball('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>', FLIPPED) + floor(phong("0.8, 0.8, 0.3")),
-        ""),
+        + ball('<bsdf type="twosided"><bsdf type="conductor"/></bsdf>', FLIPPED)
+        + floor(phong("0.8, 0.8, 0.3")),
+        "",
+    ),
     "thin_glass_tinted_shadow": (
         ball('<bsdf type="thindielectric"><rgb name="specular_transmittance" value="0.9, 0.6, 0.3"/></bsdf>')
-        + floor(phong("0.8")) + wall(phong("0.3, 0.5, 0.7")), TINTED),
+        + floor(phong("0.8"))
+        + wall(phong("0.3, 0.5, 0.7")),
+        TINTED,
+    ),
     "glass_cube_total_internal_reflection": (
         cube('<bsdf type="dielectric"><float name="int_ior" value="2.4"/></bsdf>')
-        + floor(bitmap("floor.png", "nearest")) + wall(phong("0.2, 0.7, 0.4")), TINTED),
+        + floor(bitmap("floor.png", "nearest"))
+        + wall(phong("0.2, 0.7, 0.4")),
+        TINTED,
+    ),
     "bitmaps_at_the_shapes_uv": (ball(bitmap("globe.png")) + wall(bitmap("floor.png", "nearest")), ""),
-    "falloff_and_background": (ball(phong("0.2, 0.4, 0.9")) + floor(phong("0.7")),
-                               '<string name="falloff" value="inverse_square"/>'
-                               '<rgb name="background" value="0.1, 0.2, 0.3"/>'),
+    "falloff_and_background": (
+        ball(phong("0.2, 0.4, 0.9")) + floor(phong("0.7")),
+        '<string name="falloff" value="inverse_square"/><rgb name="background" value="0.1, 0.2, 0.3"/>',
+    ),
 }
 
 
@@ -153,6 +173,7 @@ def test_readable_tracer_matches_the_reference_on_what_the_stages_do_not_show(na
 
 
 # ---- The pieces --------------------------------------------------------------------------------
+
 
 def test_the_quadratic_finds_the_near_root_outside_and_the_far_root_inside():
     center, down = Vec(0.0, 0.0, -5.0), Vec(0.0, 0.0, -1.0)
@@ -191,6 +212,7 @@ def test_spp_4_is_the_mean_at_the_quarter_cell_centres():
 
 
 # ---- What it refuses ---------------------------------------------------------------------------
+
 
 def test_what_it_does_not_model_is_refused_in_one_line(tmp_path):
     """min_weight cuts a branch by its whole weight, which trace(ray, depth) does not carry; the

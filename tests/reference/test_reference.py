@@ -13,9 +13,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pytest
-
 from whitted.errors import WhittedError
 from whitted.images.exr import encode_exr
 from whitted.images.png import write_png
@@ -23,8 +20,20 @@ from whitted.reference import read_scene, render
 from whitted.reference.textures import Bitmap, Spheremap
 from whitted.reference.trace import Hit, Tracer, fresnel, hit_at, intersect
 
-def scene_xml(body: str, integrator: str = '<integrator type="whitted"/>', width=1, height=1, spp=1,
-              fov=10.0, fov_axis="x", camera='origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"') -> str:
+import numpy as np
+import pytest
+
+
+def scene_xml(
+    body: str,
+    integrator: str = '<integrator type="whitted"/>',
+    width=1,
+    height=1,
+    spp=1,
+    fov=10.0,
+    fov_axis="x",
+    camera='origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"',
+) -> str:
     return f"""<scene version="3.0.0">
   {integrator}
   <sensor type="perspective">
@@ -53,13 +62,17 @@ def hit(ns, p=None):
 
 # ---- Analytic checks of the reference alone ----------------------------------------------------
 
-PLANE = ('<shape type="rectangle"><transform name="to_world"><scale value="10"/></transform>'
-         '<bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.25, 0.8"/></bsdf></shape>')
+PLANE = (
+    '<shape type="rectangle"><transform name="to_world"><scale value="10"/></transform>'
+    '<bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.25, 0.8"/></bsdf></shape>'
+)
 KD = np.array([0.5, 0.25, 0.8])
 
 
 def test_plane_lit_head_on(tmp_path):
-    light = '<emitter type="point"><point name="position" x="0" y="0" z="2"/><rgb name="intensity" value="3"/></emitter>'
+    light = (
+        '<emitter type="point"><point name="position" x="0" y="0" z="2"/><rgb name="intensity" value="3"/></emitter>'
+    )
     integrator = '<integrator type="whitted"><rgb name="ambient" value="0.1"/>{}</integrator>'
     result = render(write(tmp_path, scene_xml(PLANE + light, integrator.format(""))))
     assert np.allclose(result.image[0, 0], 0.1 * KD + KD * 3, rtol=1e-12)
@@ -69,9 +82,11 @@ def test_plane_lit_head_on(tmp_path):
     assert np.allclose(result.image[0, 0], 0.1 * KD + KD * 3 / 4, rtol=1e-12)
 
 
-BLOCKER = ('<emitter type="point"><point name="position" x="3" y="0" z="3"/></emitter>'
-           '<shape type="sphere"><point name="center" x="1.5" y="0" z="1.5"/><float name="radius" value="0.3"/>'
-           '{}</shape>')
+BLOCKER = (
+    '<emitter type="point"><point name="position" x="3" y="0" z="3"/></emitter>'
+    '<shape type="sphere"><point name="center" x="1.5" y="0" z="1.5"/><float name="radius" value="0.3"/>'
+    "{}</shape>"
+)
 
 
 def test_shadowed_pixel_gets_ambient_only(tmp_path):
@@ -89,20 +104,22 @@ def test_tinted_and_opaque_shadows(tmp_path):
     tint = np.array([0.25, 0.5, 1.0])
     result = render(write(tmp_path, scene_xml(PLANE + BLOCKER.format(veil))))
     # two surfaces of the sphere on the segment: tint^2; three segments cast
-    assert np.allclose(result.image[0, 0], 0.2 * KD + tint ** 2 * KD * math.sqrt(0.5), rtol=1e-12)
+    assert np.allclose(result.image[0, 0], 0.2 * KD + tint**2 * KD * math.sqrt(0.5), rtol=1e-12)
     assert result.rays["shadow"] == 3
     opaque = '<integrator type="whitted"><string name="shadow_mode" value="opaque"/></integrator>'
     result = render(write(tmp_path, scene_xml(PLANE + BLOCKER.format(veil), opaque)))
     assert np.allclose(result.image[0, 0], 0.2 * KD, rtol=1e-12)
     glass = '<bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>'
     result = render(write(tmp_path, scene_xml(PLANE + BLOCKER.format(glass))))
-    assert np.allclose(result.image[0, 0], 0.2 * KD + 0.96 ** 2 * KD * math.sqrt(0.5), rtol=1e-12)
+    assert np.allclose(result.image[0, 0], 0.2 * KD + 0.96**2 * KD * math.sqrt(0.5), rtol=1e-12)
 
 
 def test_thin_dielectric_in_front_of_background(tmp_path):
     integrator = '<integrator type="whitted"><rgb name="background" value="1, 2, 3"/></integrator>'
-    sheet = ('<shape type="rectangle"><bsdf type="thindielectric"><float name="int_ior" value="1.5"/>'
-             '<float name="ext_ior" value="1"/><rgb name="specular_reflectance" value="0"/></bsdf></shape>')
+    sheet = (
+        '<shape type="rectangle"><bsdf type="thindielectric"><float name="int_ior" value="1.5"/>'
+        '<float name="ext_ior" value="1"/><rgb name="specular_reflectance" value="0"/></bsdf></shape>'
+    )
     result = render(write(tmp_path, scene_xml(sheet, integrator)))
     reflect = 2 * 0.04 / 1.04
     assert np.allclose(result.image[0, 0], np.array([1, 2, 3]) * (1 - reflect), rtol=1e-12)
@@ -123,9 +140,11 @@ def test_fresnel():
 
 def test_checker3d_cells(tmp_path):
     def checker(rounding, scale=1.0):
-        tex = (f'<texture type="checker3d" name="reflectance"><string name="rounding" value="{rounding}"/>'
-               f'<rgb name="color0" value="1, 0, 0"/><rgb name="color1" value="0, 0, 1"/>'
-               f'<float name="scale" value="{scale}"/><string name="axes" value="xy"/></texture>')
+        tex = (
+            f'<texture type="checker3d" name="reflectance"><string name="rounding" value="{rounding}"/>'
+            f'<rgb name="color0" value="1, 0, 0"/><rgb name="color1" value="0, 0, 1"/>'
+            f'<float name="scale" value="{scale}"/><string name="axes" value="xy"/></texture>'
+        )
         body = f'<shape type="rectangle"><bsdf type="diffuse">{tex}</bsdf></shape>'
         return read_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
 
@@ -152,11 +171,10 @@ def test_spheremap_poles_and_centre():
 def test_errors_name_file_and_element(tmp_path):
     cases = {
         PLANE.replace("diffuse", "roughplastic"): '<bsdf type="roughplastic">',
-        PLANE.replace('name="reflectance"', 'name="albedo"'): "<rgb name=\"albedo\">",
+        PLANE.replace('name="reflectance"', 'name="albedo"'): '<rgb name="albedo">',
         '<shape type="disk"/>': '<shape type="disk">',
         '<emitter type="spot"/>': '<emitter type="spot">',
-        '<shape type="rectangle"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></shape>':
-            "material='none'",
+        '<shape type="rectangle"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></shape>': "material='none'",
     }
     for body, expected in cases.items():
         path = write(tmp_path, scene_xml(body))
@@ -207,8 +225,9 @@ np.savez(sys.argv[1], **out)
 def run_mitsuba(script, tmp_path, *args):
     pytest.importorskip("mitsuba")
     out = tmp_path / "mitsuba.npz"
-    subprocess.run([sys.executable, "-c", script, str(out), *map(str, args)], check=True,
-                   capture_output=True, text=True)
+    subprocess.run(
+        [sys.executable, "-c", script, str(out), *map(str, args)], check=True, capture_output=True, text=True
+    )
     return np.load(out)
 
 
@@ -230,13 +249,16 @@ CAMERA = 'origin="0.5, 2, 6" target="0, 0, 0" up="0, 1, 0"'
 
 def test_camera_and_geometry_match_mitsuba(tmp_path):
     """Camera rays (fov_axis, image orientation, near clip), hits, shading normals and uv vs `aov`."""
-    paths = [write(tmp_path, scene_xml(GEOMETRY, AOV, w, h, 1, 50.0, axis, CAMERA), f"aov_{axis}.xml")
-             for axis, w, h in CAMERAS]
+    paths = [
+        write(tmp_path, scene_xml(GEOMETRY, AOV, w, h, 1, 50.0, axis, CAMERA), f"aov_{axis}.xml")
+        for axis, w, h in CAMERAS
+    ]
     aovs = run_mitsuba(AOV_SCRIPT, tmp_path, *paths)
     for i, (fov_axis, width, height) in enumerate(CAMERAS):
         aov = aovs[f"arr_{i}"].reshape(-1, 9)
-        scene = read_scene(write(tmp_path, scene_xml(GEOMETRY, width=width, height=height, fov=50.0,
-                                                     fov_axis=fov_axis, camera=CAMERA)))
+        scene = read_scene(
+            write(tmp_path, scene_xml(GEOMETRY, width=width, height=height, fov=50.0, fov_axis=fov_axis, camera=CAMERA))
+        )
         o, d, _, pixel, _, t_max = Tracer(scene).camera_batch(0, width * height)
         assert (pixel == np.arange(width * height)).all()
         t, which = intersect(scene, o, d, t_max)
@@ -269,10 +291,12 @@ def test_bitmap_lookup_matches_mitsuba(tmp_path, suffix):
     expected = run_mitsuba(BITMAP_SCRIPT, tmp_path, tmp_path / "uv.npy", path)
     for key in expected.files:
         wrap, filt, raw = key.split("_")
-        body = ('<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">'
-                f'<string name="filename" value="{path.name}"/><string name="wrap_mode" value="{wrap}"/>'
-                f'<string name="filter_type" value="{filt}"/><boolean name="raw" value="{raw.lower()}"/>'
-                '</texture></bsdf></shape>')
+        body = (
+            '<shape type="rectangle"><bsdf type="diffuse"><texture type="bitmap" name="reflectance">'
+            f'<string name="filename" value="{path.name}"/><string name="wrap_mode" value="{wrap}"/>'
+            f'<string name="filter_type" value="{filt}"/><boolean name="raw" value="{raw.lower()}"/>'
+            "</texture></bsdf></shape>"
+        )
         bitmap = read_scene(write(tmp_path, scene_xml(body))).shapes[0].bsdf.kd
         got = bitmap.lookup(uv[:, 0], uv[:, 1])
         assert np.abs(got - expected[key]).max() < 1e-5, key

@@ -6,7 +6,6 @@ import numpy as np
 
 from conftest import SCENES, render
 
-
 BRIEF = SCENES / "brief.xml"
 
 
@@ -41,8 +40,9 @@ def test_adaptive_threshold_above_every_difference_is_one_sample(llvm):
     for threshold in (1.0, float("inf")):  # sRGB differences lie in [0, 1]
         result = render_adaptive(loaded(), threshold, 4, SIZE, SIZE)
         assert result.refined_pixels == 0
-        assert np.array_equal(result.image, single.astype(np.float32)), \
+        assert np.array_equal(result.image, single.astype(np.float32)), (
             f"T={threshold}: max diff {np.abs(result.image - single).max()}"
+        )
 
 
 def test_adaptive_refines_only_where_neighbours_differ(llvm):
@@ -54,7 +54,7 @@ def test_adaptive_refines_only_where_neighbours_differ(llvm):
     result = render_adaptive(loaded(), threshold, 4, SIZE, SIZE)
     mask = refine_mask(single, threshold)
     assert 0 < result.refined_pixels == mask.sum() < SIZE * SIZE
-    assert np.abs(result.image[mask] - uniform[mask]).max() < 1e-6   # refined: the 4x4 mean
+    assert np.abs(result.image[mask] - uniform[mask]).max() < 1e-6  # refined: the 4x4 mean
     assert np.array_equal(result.image[~mask], single[~mask].astype(np.float32))  # the rest: 1 ray
     # and the refined count is what the statistics line reports
     from whitted.render import render_file
@@ -97,7 +97,10 @@ def test_second_level_on_the_device_matches_the_scalar_numpy_path():
         scene = load_file(BRIEF, **{"width": side, "height": side})
         results[variant] = render_adaptive(scene, 0.05, 2, side, side, recurse=0.1)
     scalar, llvm = results["scalar_rgb"], results["llvm_ad_rgb"]
-    assert 0 < llvm.split_subcells and (scalar.refined_pixels, scalar.split_subcells) == (llvm.refined_pixels, llvm.split_subcells)
+    assert 0 < llvm.split_subcells and (scalar.refined_pixels, scalar.split_subcells) == (
+        llvm.refined_pixels,
+        llvm.split_subcells,
+    )
     assert np.abs(scalar.image - llvm.image).max() < 1e-4  # the variants' float32 rounding
 
 
@@ -119,9 +122,15 @@ def test_adaptive_is_refused_with_bad_arguments(tmp_path):
     from whitted.tools.cli import main
 
     out = tmp_path / "x.exr"
-    for args in (["--adaptive", "-1"], ["--adaptive", "nan"], ["--adaptive", "0.1", "--spp", "4"],
-                 ["--adaptive", "0.1", "--aa", "0"], ["--adaptive", "0.1", "--engine", "reference"],
-                 ["--recurse", "0.3"], ["--adaptive", "0.1", "--recurse", "-1"]):
+    for args in (
+        ["--adaptive", "-1"],
+        ["--adaptive", "nan"],
+        ["--adaptive", "0.1", "--spp", "4"],
+        ["--adaptive", "0.1", "--aa", "0"],
+        ["--adaptive", "0.1", "--engine", "reference"],
+        ["--recurse", "0.3"],
+        ["--adaptive", "0.1", "--recurse", "-1"],
+    ):
         assert main(["render", str(BRIEF), "--size", "8x8", "-o", str(out), *args]) == 2, args
         assert not out.exists()
 

@@ -28,7 +28,7 @@ def brief_rays():
 def corner_grid(rays, depth: int) -> np.ndarray:
     """Every point of the (W 2^d + 1) x (H 2^d + 1) corner grid, traced independently."""
     side = 1 << depth
-    j, i = np.mgrid[0:H * side + 1, 0:W * side + 1]
+    j, i = np.mgrid[0 : H * side + 1, 0 : W * side + 1]
     values = rays.trace(0, 0, i.ravel(), j.ravel(), side, 1, centre=0.0, mean=False)
     return values.reshape(H * side + 1, W * side + 1, 3).astype(np.float64)
 
@@ -45,11 +45,11 @@ def test_threshold_zero_is_the_trapezoid_rule_on_the_corner_grid_each_corner_tra
     grid = corner_grid(rays, depth)
     weights = np.ones(side + 1)
     weights[0] = weights[-1] = 0.5
-    weights = np.outer(weights, weights) / side ** 2
+    weights = np.outer(weights, weights) / side**2
     expected = np.zeros((H, W, 3))
     for y in range(H):
         for x in range(W):
-            block = grid[y * side:(y + 1) * side + 1, x * side:(x + 1) * side + 1]
+            block = grid[y * side : (y + 1) * side + 1, x * side : (x + 1) * side + 1]
             expected[y, x] = (block * weights[..., None]).sum(axis=(0, 1))
     scene.integrator().prepare(scene)
     result = render_corners(rays, 0.0, depth, W, H)
@@ -85,8 +85,8 @@ def test_cells_split_where_corners_differ_and_nowhere_else(brief_rays):
 
 def test_corners_refuse_a_scalar_variant_in_one_line():
     import whitted
-    from whitted.sampling.corners import render_corners
     from whitted.errors import WhittedError
+    from whitted.sampling.corners import render_corners
 
     whitted.register("scalar_rgb")
     try:
@@ -113,8 +113,7 @@ def floor_rates(tmp_path, size=48):
     from whitted import load_file
     from whitted.sampling.camera_rays import camera_rays_for
 
-    scene = load_file(write_scene(tmp_path, scene_xml(FLOOR, width=size, height=size, fov=60,
-                                                       target="0, -0.35, -1")))
+    scene = load_file(write_scene(tmp_path, scene_xml(FLOOR, width=size, height=size, fov=60, target="0, -0.35, -1")))
     rays = camera_rays_for(scene, width=size, height=size)
     ys, xs = np.mgrid[0:size, 0:size]
     image, rates = rays.trace(xs.ravel(), ys.ravel(), 0, 0, 1, 1, footprints=True)
@@ -135,8 +134,8 @@ def test_footprint_rate_grows_toward_the_horizon_as_one_cell_per_pixel_crosses_o
 def test_the_footprint_rule_splits_the_far_checker_and_not_the_near_one(tmp_path, llvm):
     """With a threshold no corner difference reaches (T = 1), only the footprint rule splits:
     the rows whose cells are finer than a pixel, and none of the near rows."""
-    from whitted.sampling.corners import render_corners
     from whitted.sampling.camera_rays import camera_rays_for
+    from whitted.sampling.corners import render_corners
 
     scene, _, rates = floor_rates(tmp_path)
     size = rates.shape[0]
@@ -144,7 +143,7 @@ def test_the_footprint_rule_splits_the_far_checker_and_not_the_near_one(tmp_path
     plain = render_corners(rays, 1.0, 3, size, size)
     ruled = render_corners(rays, 1.0, 3, size, size, footprints=True)
     assert plain.split_cells == 0 and ruled.split_cells > 0 and ruled.for_texture > 0
-    near = rates[-size // 4:]  # the bottom quarter: big cells
+    near = rates[-size // 4 :]  # the bottom quarter: big cells
     assert near.max() < 1  # ... which the rule leaves alone
     assert ruled.rays["camera"] > plain.rays["camera"]
     from whitted.sampling.adaptive import render_adaptive
@@ -162,8 +161,10 @@ MIRRORED = """
 DIRECT = """
     <shape type="rectangle"><transform name="to_world"><scale value="30"/><translate z="-18"/></transform>{wall}</shape>
 """
-WALL = ('<bsdf type="phong"><texture type="checker3d" name="diffuse_reflectance"><string name="axes" value="xy"/>'
-        '<float name="scale" value="0.05"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>')
+WALL = (
+    '<bsdf type="phong"><texture type="checker3d" name="diffuse_reflectance"><string name="axes" value="xy"/>'
+    '<float name="scale" value="0.05"/></texture><rgb name="specular_reflectance" value="0"/></bsdf>'
+)
 
 
 def test_a_mirror_carries_the_footprint_on(tmp_path, llvm):
@@ -174,8 +175,16 @@ def test_a_mirror_carries_the_footprint_on(tmp_path, llvm):
 
     centre = []
     for name, body in (("mirrored", MIRRORED), ("direct", DIRECT)):
-        path = write_scene(tmp_path, scene_xml('<emitter type="point"><point name="position" x="0" y="0" z="1"/></emitter>'
-                                               + body.format(wall=WALL), width=9, height=9, fov=20), f"{name}.xml")
+        path = write_scene(
+            tmp_path,
+            scene_xml(
+                '<emitter type="point"><point name="position" x="0" y="0" z="1"/></emitter>' + body.format(wall=WALL),
+                width=9,
+                height=9,
+                fov=20,
+            ),
+            f"{name}.xml",
+        )
         scene = load_file(path)
         rays = camera_rays_for(scene, width=9, height=9)
         _, rates = rays.trace(np.array([4]), np.array([4]), 0, 0, 1, 1, footprints=True)

@@ -30,13 +30,18 @@ STAGES = sorted((SCENES / "stages").glob("[0-9][0-9]_*.xml"))
 BRIEFS = [SCENES / "brief.xml", SCENES / "brief_original.xml"]
 # name -> (the stage that brings it in, its value there, another value a learner tries)
 LEARNER = {
-    "light_x": (2, "15", "-10"), "light_y": (2, "20", "5"), "light_z": (2, "-20", "-60"),
-    "light_intensity": (2, "1", "0.5"), "exponent": (3, "50", "5"), "reflectivity": (7, "0.8", "0.2"),
-    "ior": (8, "1.5", "1.1"), "transmittance": (10, "0.3, 0.7, 0.3", "0.9"),
+    "light_x": (2, "15", "-10"),
+    "light_y": (2, "20", "5"),
+    "light_z": (2, "-20", "-60"),
+    "light_intensity": (2, "1", "0.5"),
+    "exponent": (3, "50", "5"),
+    "reflectivity": (7, "0.8", "0.2"),
+    "ior": (8, "1.5", "1.1"),
+    "transmittance": (10, "0.3, 0.7, 0.3", "0.9"),
 }
 SIZE = "16x16"
-CHANGED = 1e-3      # mean |change| of the image that counts as a change (measured >= 2.1e-3 at 16x16)
-ALIKE = 0.1         # mean |change in Mitsuba - change in the reference| / mean |change|: measured <= 0.018
+CHANGED = 1e-3  # mean |change| of the image that counts as a change (measured >= 2.1e-3 at 16x16)
+ALIKE = 0.1  # mean |change in Mitsuba - change in the reference| / mean |change|: measured <= 0.018
 
 
 def number(path) -> int:
@@ -52,6 +57,7 @@ def scene_id(path) -> str:
 
 
 # ---- The <default>s ------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("path", STAGES + BRIEFS, ids=scene_id)
 def test_a_stage_declares_what_a_learner_turns_under_the_same_names(path):
@@ -81,13 +87,22 @@ def mitsuba_value(scene, name: str):
     import mitsuba as mi
 
     params = mi.traverse(scene)
-    key = {"light_x": "light.position", "light_y": "light.position", "light_z": "light.position",
-           "light_intensity": "light.intensity.value", "exponent": "big.exponent",
-           "reflectivity": "big.reflectivity", "ior": "glass.eta",
-           "transmittance": "clear_green.transmittance.value"}[name]
+    key = {
+        "light_x": "light.position",
+        "light_y": "light.position",
+        "light_z": "light.position",
+        "light_intensity": "light.intensity.value",
+        "exponent": "big.exponent",
+        "reflectivity": "big.reflectivity",
+        "ior": "glass.eta",
+        "transmittance": "clear_green.transmittance.value",
+    }[name]
     value = np.ravel(np.array(params[key], dtype=np.float64))
-    return value[{"light_x": 0, "light_y": 1, "light_z": 2}[name]] if name.startswith("light_") and \
-        name != "light_intensity" else value
+    return (
+        value[{"light_x": 0, "light_y": 1, "light_z": 2}[name]]
+        if name.startswith("light_") and name != "light_intensity"
+        else value
+    )
 
 
 def reference_value(scene, name: str):
@@ -95,11 +110,13 @@ def reference_value(scene, name: str):
     shape = {shape.name.split('id="')[1].split('"')[0]: shape for shape in scene.shapes}
     if name.startswith("light_") and name != "light_intensity":
         return scene.lights[0].position["xyz".index(name[-1])]
-    return {"light_intensity": lambda: scene.lights[0].intensity,
-            "exponent": lambda: shape["big_sphere"].bsdf.exponent,
-            "reflectivity": lambda: shape["big_sphere"].bsdf.reflectivity,
-            "ior": lambda: shape["glass_sphere"].bsdf.eta,
-            "transmittance": lambda: shape["clear_sphere"].bsdf.transmittance.value}[name]()
+    return {
+        "light_intensity": lambda: scene.lights[0].intensity,
+        "exponent": lambda: shape["big_sphere"].bsdf.exponent,
+        "reflectivity": lambda: shape["big_sphere"].bsdf.reflectivity,
+        "ior": lambda: shape["glass_sphere"].bsdf.eta,
+        "transmittance": lambda: shape["clear_sphere"].bsdf.transmittance.value,
+    }[name]()
 
 
 def expected_value(name: str, text: str):
@@ -137,8 +154,9 @@ def rendered(path, engine: str, extra=None):
     key = (path, engine)
     if extra is None and key in _BASE:
         return _BASE[key]
-    image = np.asarray(render_file(path, size=SIZE, extra=extra, **engine_options(engine))[0],
-                       dtype=np.float64)[..., :3]
+    image = np.asarray(render_file(path, size=SIZE, extra=extra, **engine_options(engine))[0], dtype=np.float64)[
+        ..., :3
+    ]
     if extra is None:
         _BASE[key] = image
     return image
@@ -148,25 +166,29 @@ def rendered(path, engine: str, extra=None):
 def test_a_learner_default_changes_the_image_alike_in_both_engines(name, llvm):
     first, _, tried = LEARNER[name]
     path = stage_with(first)
-    change = {engine: rendered(path, engine, {name: tried}) - rendered(path, engine) for engine in
-              ("mitsuba", "reference")}
+    change = {
+        engine: rendered(path, engine, {name: tried}) - rendered(path, engine) for engine in ("mitsuba", "reference")
+    }
     size = np.abs(change["mitsuba"]).mean()
     assert size > CHANGED and np.abs(change["reference"]).mean() > CHANGED, (name, size)
     assert np.abs(change["mitsuba"] - change["reference"]).mean() <= ALIKE * size, name
 
 
 def test_the_command_takes_a_learner_default_and_refuses_one_the_stage_lacks(tmp_path):
-    ok = whitted_cli("render", SCENES / "stages" / "03_specular.xml", "-D", "exponent=5", "--size", "8x8",
-                     "-o", tmp_path / "e5.exr")
+    ok = whitted_cli(
+        "render", SCENES / "stages" / "03_specular.xml", "-D", "exponent=5", "--size", "8x8", "-o", tmp_path / "e5.exr"
+    )
     assert ok.returncode == 0, ok.stderr
     assert (tmp_path / "e5.png").is_file()
-    refused = whitted_cli("render", SCENES / "stages" / "02_diffuse.xml", "-D", "exponent=5", "--size", "8x8",
-                          "-o", tmp_path / "no.exr")
+    refused = whitted_cli(
+        "render", SCENES / "stages" / "02_diffuse.xml", "-D", "exponent=5", "--size", "8x8", "-o", tmp_path / "no.exr"
+    )
     assert refused.returncode == 2 and refused.stderr.count("\n") == 1
     assert 'no <default name="exponent">' in refused.stderr and not (tmp_path / "no.exr").exists()
 
 
 # ---- Ids -----------------------------------------------------------------------------------------
+
 
 def expected_ids(k: int) -> set[str]:
     ids = {"camera", "floor_plane", "big_sphere", "red_sphere", "floor", "big", "red"}
@@ -182,9 +204,9 @@ def expected_ids(k: int) -> set[str]:
 @pytest.mark.filterwarnings("ignore:.*the scene has no light:RuntimeWarning")
 @pytest.mark.parametrize("path", STAGES + BRIEFS, ids=scene_id)
 def test_every_light_shape_and_material_has_an_id_in_mi_traverse(path, llvm):
-    import mitsuba as mi
-
     import whitted
+
+    import mitsuba as mi
 
     keys = list(mi.traverse(whitted.load_file(path, width=8, height=8)).keys())
     prefixes = {key.split(".")[0] for key in keys if "." in key}
@@ -199,6 +221,7 @@ def test_every_light_shape_and_material_has_an_id_in_mi_traverse(path, llvm):
 
 
 # ---- Textures of a copied scene --------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("engine", ["mitsuba", "reference"])
 @pytest.mark.parametrize("name", ["stages/06_floor_texture.xml", "brief.xml", "hard/spheremap_pole.xml"])
@@ -217,8 +240,9 @@ def test_the_command_renders_a_copied_stage(tmp_path):
     copy = tmp_path / "x.xml"
     copy.write_text((SCENES / "stages" / "06_floor_texture.xml").read_text())
     for engine in ("mitsuba", "reference"):
-        result = whitted_cli("render", copy, "--size", "8x8", "--engine", engine, "-o", tmp_path / f"{engine}.exr",
-                             cwd=tmp_path)
+        result = whitted_cli(
+            "render", copy, "--size", "8x8", "--engine", engine, "-o", tmp_path / f"{engine}.exr", cwd=tmp_path
+        )
         assert result.returncode == 0, result.stderr
         assert (tmp_path / f"{engine}.png").is_file()
 
@@ -244,10 +268,10 @@ def test_a_missing_texture_is_one_line_naming_it_and_the_folders_searched(tmp_pa
     from whitted.scene import shipped
 
     copy = tmp_path / "x.xml"
-    copy.write_text((SCENES / "stages" / "06_floor_texture.xml").read_text()
-                    .replace("../textures/floor.png", "textures/nope.png"))
-    result = whitted_cli("render", copy, "--size", "8x8", "--engine", engine, "-o", tmp_path / "x.exr",
-                         cwd=tmp_path)
+    copy.write_text(
+        (SCENES / "stages" / "06_floor_texture.xml").read_text().replace("../textures/floor.png", "textures/nope.png")
+    )
+    result = whitted_cli("render", copy, "--size", "8x8", "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr.startswith("whitted: error: ") and result.stderr.count("\n") == 1, result.stderr
     assert "'textures/nope.png'" in result.stderr and "looked in" in result.stderr
@@ -256,6 +280,7 @@ def test_a_missing_texture_is_one_line_naming_it_and_the_folders_searched(tmp_pa
 
 
 # ---- Stage 01's warning -------------------------------------------------------------------------------
+
 
 def plain_warning(stderr: str) -> None:
     """The no-light warning is one line 'whitted: warning: ...', and no line is Python's."""
@@ -272,8 +297,12 @@ def test_stage_01_warns_in_one_plain_line_rendered_by_the_command(tmp_path):
 
 
 def test_stage_01_warns_in_one_plain_line_rendered_by_its_script(tmp_path):
-    result = subprocess.run([sys.executable, ROOT / "scripts" / "stage_01_flat.py", "--size", "8x8",
-                             "--out", tmp_path], capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, ROOT / "scripts" / "stage_01_flat.py", "--size", "8x8", "--out", tmp_path],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     plain_warning(result.stderr)
 

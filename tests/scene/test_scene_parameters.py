@@ -11,9 +11,15 @@ import pytest
 
 from conftest import SCENES, every_plugin, scene_xml, write_scene
 
-PLUGINS = scene_xml(every_plugin(SCENES / "textures" / "floor.png", SCENES / "textures" / "globe.png",
-                                 '<bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.2"/></bsdf>'),
-    width=32, height=32)
+PLUGINS = scene_xml(
+    every_plugin(
+        SCENES / "textures" / "floor.png",
+        SCENES / "textures" / "globe.png",
+        '<bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.2"/></bsdf>',
+    ),
+    width=32,
+    height=32,
+)
 
 EXPOSED = {  # key -> (type name, differentiable, discontinuous)
     "shiny.diffuse_reflectance.value": ("Color3f", True, False),
@@ -49,7 +55,9 @@ def test_traverse_lists_every_parameter_of_our_plugins_with_its_flags(scene):
 
     params = mi.traverse(scene)
     for key, (kind, differentiable, discontinuous) in EXPOSED.items():
-        assert key in params, f"{key} not exposed; have {[k for k in params.keys() if k.split('.')[0] in ('shiny', 'window', 'wall', 'floor', 'globe')]}"
+        assert key in params, (
+            f"{key} not exposed; have {[k for k in params.keys() if k.split('.')[0] in ('shiny', 'window', 'wall', 'floor', 'globe')]}"
+        )
         flags = params.flags(key)
         assert type(params[key]).__name__ == kind, (key, type(params[key]).__name__)
         assert ((flags & mi.ParamFlags.NonDifferentiable) == 0) == differentiable, key
@@ -74,9 +82,9 @@ CHANGES = [
 @pytest.mark.parametrize("key,value,pixel", CHANGES, ids=[c[0] for c in CHANGES])
 def test_params_update_changes_the_next_render_as_a_fresh_load_would(key, value, pixel, scene, tmp_path):
     """The updated scene renders what a scene written with the new value renders."""
-    import mitsuba as mi
-
     from whitted import load_file
+
+    import mitsuba as mi
 
     before = render(scene)
     params = mi.traverse(scene)
@@ -111,16 +119,17 @@ def edited_xml(key: str, value) -> str:
     else:
         tag = "float" if name in ("exponent", "scale") else "rgb"
         number = ", ".join(str(v) for v in values)
-        block, count = re.subn(rf'<(rgb|float) name="{name}" value="[^"]*"/>',
-                               f'<{tag} name="{name}" value="{number}"/>', block, count=1)
+        block, count = re.subn(
+            rf'<(rgb|float) name="{name}" value="[^"]*"/>', f'<{tag} name="{name}" value="{number}"/>', block, count=1
+        )
         assert count == 1, (key, name)
     return text[:block_start] + block + text[block_end:]
 
 
 def test_setting_reflectivity_to_zero_drops_the_whitted_mirror_section(llvm):
-    import mitsuba as mi
-
     from whitted import load_file
+
+    import mitsuba as mi
 
     scene = load_file(SCENES / "stages" / "07_mirror_sphere.xml", **{"width": 24, "height": 24})
     mi.render(scene)
@@ -200,7 +209,7 @@ def test_whitted_forward_gradient_matches_a_central_finite_difference(key, scene
     dr.enable_grad(params[key])
     params.update()
     image = mi.render(scene, params)  # Mitsuba's way: then dr.forward, then dr.grad(image)
-    dr.forward(params[key])           # along (1, 1, 1): every channel at once
+    dr.forward(params[key])  # along (1, 1, 1): every channel at once
     gradient = value(dr.mean(dr.grad(image).array))
     dr.disable_grad(params[key])
     values = []

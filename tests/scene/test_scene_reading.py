@@ -18,7 +18,6 @@ BRIEF = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/tex
 ENGINES = ["mitsuba", "reference"]
 
 
-
 def one_error_line(result) -> str:
     assert result.returncode == 2, (result.returncode, result.stderr)
     lines = result.stderr.strip().splitlines()
@@ -39,10 +38,15 @@ def brief_with_included_sensor(folder: Path, include: str = "parts/sensor.xml") 
     film_start, film_end = element(sensor, "film")
     (folder / "parts").mkdir()
     (folder / "parts" / "film.xml").write_text(
-        sensor[film_start:film_end].replace("<film ", '<film version="3.0.0" ', 1))
+        sensor[film_start:film_end].replace("<film ", '<film version="3.0.0" ', 1)
+    )
     (folder / "parts" / "sensor.xml").write_text(
-        '<scene version="3.0.0">\n' + sensor[:film_start] + '<include filename="film.xml"/>'
-        + sensor[film_end:] + "\n</scene>\n")
+        '<scene version="3.0.0">\n'
+        + sensor[:film_start]
+        + '<include filename="film.xml"/>'
+        + sensor[film_end:]
+        + "\n</scene>\n"
+    )
     scene = folder / "main.xml"
     scene.write_text(BRIEF[:start] + f'<include filename="{include}"/>' + BRIEF[end:])
     return scene
@@ -58,8 +62,9 @@ def test_a_sensor_pulled_in_by_include_renders_as_the_scene_written_whole(engine
     whole.write_text(BRIEF)
     included = brief_with_included_sensor(tmp_path)
     for scene in (whole, included):
-        result = whitted_cli("render", scene, "--size", "16x12", "--engine", engine,
-                         "-o", tmp_path / f"{scene.stem}.exr", cwd=tmp_path)
+        result = whitted_cli(
+            "render", scene, "--size", "16x12", "--engine", engine, "-o", tmp_path / f"{scene.stem}.exr", cwd=tmp_path
+        )
         assert result.returncode == 0, result.stderr
     assert np.array_equal(read_exr(tmp_path / "whole.exr"), read_exr(tmp_path / "main.exr"))
     assert read_exr(tmp_path / "main.exr").shape == (12, 16, 3)
@@ -77,8 +82,9 @@ def test_an_included_file_is_found_from_another_working_folder(tmp_path):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_missing_include_is_one_line_naming_it(engine, tmp_path):
     scene = brief_with_included_sensor(tmp_path, include="parts/no_such_sensor.xml")
-    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "--engine", engine,
-                                  "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(
+        whitted_cli("render", scene, "--size", "8x8", "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
+    )
     assert "main.xml" in line and '<include filename="parts/no_such_sensor.xml">' in line
     assert "not found" in line and "no <sensor>" not in line
     assert not (tmp_path / "x.exr").exists()
@@ -103,8 +109,9 @@ def test_an_included_folder_is_one_line_saying_so(tmp_path):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_folder_given_as_the_scene_is_one_line_saying_so(engine, tmp_path):
     (tmp_path / "scene.xml").mkdir()
-    line = one_error_line(whitted_cli("render", tmp_path / "scene.xml", "--engine", engine,
-                                  "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(
+        whitted_cli("render", tmp_path / "scene.xml", "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
+    )
     assert "scene.xml: is a folder, not a scene file" in line
 
 
@@ -113,8 +120,9 @@ def test_a_folder_given_as_a_texture_is_one_line_saying_so(engine, tmp_path):
     (tmp_path / "floor.png").mkdir()
     scene = tmp_path / "scene.xml"
     scene.write_text(BRIEF.replace(f'"{SCENES}/textures/floor.png"', '"floor.png"'))
-    line = one_error_line(whitted_cli("render", scene, "--size", "8x8", "--engine", engine,
-                                  "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(
+        whitted_cli("render", scene, "--size", "8x8", "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
+    )
     assert "floor.png" in line and "is a folder" in line and "not found" not in line
 
 
@@ -132,8 +140,19 @@ def literal_sample_count(folder: Path) -> Path:
 def test_spp_renders_a_literal_sample_count_in_both_engines_alike(engine, tmp_path):
     """Before, the reference rendered 4 spp silently and the Mitsuba engine refused (an unused
     parameter). Now both render 9, as mi.render(scene, spp=9) does."""
-    result = whitted_cli("render", literal_sample_count(tmp_path), "--spp", "9", "--size", "8x8",
-                     "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render",
+        literal_sample_count(tmp_path),
+        "--spp",
+        "9",
+        "--size",
+        "8x8",
+        "--engine",
+        engine,
+        "-o",
+        tmp_path / "x.exr",
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().splitlines()[-1].startswith("8x8, 9 spp")
     assert "camera 576" in result.stdout  # 8 x 8 x 9
@@ -141,28 +160,68 @@ def test_spp_renders_a_literal_sample_count_in_both_engines_alike(engine, tmp_pa
 
 def test_a_define_of_a_default_used_nowhere_is_the_same_line_in_both_engines(tmp_path):
     scene = literal_sample_count(tmp_path)
-    lines = [one_error_line(whitted_cli("render", scene, "-D", "spp=9", "--size", "8x8", "--engine", engine,
-                                    "-o", tmp_path / "x.exr", cwd=tmp_path)) for engine in ENGINES]
+    lines = [
+        one_error_line(
+            whitted_cli(
+                "render",
+                scene,
+                "-D",
+                "spp=9",
+                "--size",
+                "8x8",
+                "--engine",
+                engine,
+                "-o",
+                tmp_path / "x.exr",
+                cwd=tmp_path,
+            )
+        )
+        for engine in ENGINES
+    ]
     assert lines[0] == lines[1]
     assert '<default name="spp"> is used nowhere' in lines[0] and "'9'" in lines[0]
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_non_square_spp_says_it_renders_the_next_square(engine, tmp_path):
-    result = whitted_cli("render", SCENES / "brief.xml", "--spp", "5", "--size", "8x8", "--engine", engine,
-                     "-o", tmp_path / "x.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render",
+        SCENES / "brief.xml",
+        "--spp",
+        "5",
+        "--size",
+        "8x8",
+        "--engine",
+        engine,
+        "-o",
+        tmp_path / "x.exr",
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     assert result.stderr.strip().splitlines() == [
-        "whitted: warning: --spp 5: the stratified sampler takes a square number of samples; it "
-        "renders 9 (3x3)"]
+        "whitted: warning: --spp 5: the stratified sampler takes a square number of samples; it renders 9 (3x3)"
+    ]
     assert result.stdout.strip().splitlines()[-1].startswith("8x8, 9 spp")
 
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_define_that_is_not_a_number_names_the_define(engine, tmp_path):
     """Before: "not a number: '$spp'". Now the line names the -D that made it so, in both engines."""
-    line = one_error_line(whitted_cli("render", SCENES / "brief.xml", "-D", "spp=abc", "--size", "8x8",
-                                  "--engine", engine, "-o", tmp_path / "x.exr", cwd=tmp_path))
+    line = one_error_line(
+        whitted_cli(
+            "render",
+            SCENES / "brief.xml",
+            "-D",
+            "spp=abc",
+            "--size",
+            "8x8",
+            "--engine",
+            engine,
+            "-o",
+            tmp_path / "x.exr",
+            cwd=tmp_path,
+        )
+    )
     assert "sample_count" in line and "-D spp=abc" in line and "not a number" in line
 
 
@@ -170,8 +229,11 @@ def test_the_first_of_two_declarations_of_a_default_counts_as_in_mitsuba(tmp_pat
     from whitted.scene import file as scenefile
 
     scene = tmp_path / "twice.xml"
-    scene.write_text(BRIEF.replace('<default name="spp" value="4"/>',
-                                   '<default name="spp" value="4"/><default name="spp" value="16"/>'))
+    scene.write_text(
+        BRIEF.replace(
+            '<default name="spp" value="4"/>', '<default name="spp" value="4"/><default name="spp" value="16"/>'
+        )
+    )
     assert scenefile.read(scene).defaults["spp"] == "4"
 
 

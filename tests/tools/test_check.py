@@ -8,18 +8,18 @@ import json
 import os
 from pathlib import Path
 
+from whitted.errors import WhittedError
+from whitted.images.colour import srgb_to_linear
+from whitted.images.png import read_png
+from whitted.tools import check
+from whitted.tools.cli import main
+from whitted.tools.compare import compare_files, read_image
+
 import numpy as np
 import pytest
 from PIL import Image
 
 from conftest import scene_xml, whitted_cli, write_scene
-from whitted.errors import WhittedError
-from whitted.images.colour import srgb_to_linear, to_srgb8
-from whitted.images.exr import encode_exr
-from whitted.images.png import read_png, write_png
-from whitted.tools import check
-from whitted.tools.cli import main
-from whitted.tools.compare import compare_files, read_image
 
 SIZE = "32x32"
 
@@ -37,9 +37,11 @@ def save(path: Path, pixels) -> Path:
 def renders(tmp_path_factory):
     """Our own renders (EXR + PNG, as `whitted render` writes them) at 32 x 32: stages 04, 05 and 06."""
     folder = tmp_path_factory.mktemp("renders")
-    for name, scene, extra in (("own04", "stages/04_shadows", []),
-                               ("own05", "stages/05_cube", []),
-                               ("own06", "stages/06_floor_texture", [])):
+    for name, scene, extra in (
+        ("own04", "stages/04_shadows", []),
+        ("own05", "stages/05_cube", []),
+        ("own06", "stages/06_floor_texture", []),
+    ):
         assert main(["render", scene, "--size", SIZE, "-o", str(folder / f"{name}.exr"), *extra]) == 0
     return folder
 
@@ -52,6 +54,7 @@ def run(capsys, *argv):
 
 
 # ---- compare reads PNG -------------------------------------------------------------------------
+
 
 def test_a_png_is_decoded_by_the_srgb_curve(tmp_path):
     levels = np.array([[[0, 128, 255], [1, 10, 200]]], dtype=np.uint8)
@@ -81,8 +84,7 @@ def test_a_changed_png_scores_more(renders, tmp_path):
 
 
 def test_compare_command_reads_exr_and_png_in_any_mix(renders, capsys):
-    status, out, _ = run(capsys, "compare", renders / "own04.png", renders / "own04.exr", "--json",
-                         "--max-flip", 0.01)
+    status, out, _ = run(capsys, "compare", renders / "own04.png", renders / "own04.exr", "--json", "--max-flip", 0.01)
     assert status == 0 and json.loads(out)["flip_mean"] < 0.01
 
 
@@ -103,14 +105,17 @@ def test_png_kinds_a_student_may_write(tmp_path):
     assert read_image(tmp_path / "grey16.png")[0, 0, 0] == pytest.approx(srgb_to_linear(32768 / 65535), abs=1e-7)
 
 
-@pytest.mark.parametrize("kind, message", [
-    ("transparent", r"has transparent pixels \(alpha below 255 at 1 pixels, the first at x=1, y=0\)"),
-    ("jpeg", "is a JPEG file"),
-    ("text", "not an EXR or PNG image file"),
-    ("missing", "file not found"),
-    ("folder", "not a file"),
-    ("cut", "corrupt or unreadable image file"),
-])
+@pytest.mark.parametrize(
+    "kind, message",
+    [
+        ("transparent", r"has transparent pixels \(alpha below 255 at 1 pixels, the first at x=1, y=0\)"),
+        ("jpeg", "is a JPEG file"),
+        ("text", "not an EXR or PNG image file"),
+        ("missing", "file not found"),
+        ("folder", "not a file"),
+        ("cut", "corrupt or unreadable image file"),
+    ],
+)
 def test_files_compare_refuses_in_one_line(kind, message, tmp_path):
     rgb = np.full((2, 2, 3), 100, np.uint8)
     path = tmp_path / f"{kind}.png"
@@ -139,6 +144,7 @@ def test_images_of_two_sizes_are_refused(renders, tmp_path):
 
 
 # ---- check: the verdict ------------------------------------------------------------------------
+
 
 def test_our_own_png_of_a_stage_passes_and_the_map_is_written_beside_it(renders, capsys):
     image = renders / "own04.png"
@@ -219,7 +225,11 @@ def test_a_scene_instead_of_a_stage(renders, capsys):
 
 def test_the_verdicts_tolerances():
     # 0.05 % of the pixels may be off, never fewer than 1 pixel; the limits the docstring states.
-    assert (check.allowed_pixels(32 * 32), check.allowed_pixels(256 * 256), check.allowed_pixels(512 * 512)) == (1, 32, 131)
+    assert (check.allowed_pixels(32 * 32), check.allowed_pixels(256 * 256), check.allowed_pixels(512 * 512)) == (
+        1,
+        32,
+        131,
+    )
     assert (check.DE_LIMIT, check.SHARE_LIMIT, check.MEAN_LIMIT) == (5.0, 0.0005, 0.4)
     flat = np.full((4, 4, 3), 0.5)
     inside = check.distance_to_range((flat * 0.9, flat * 1.1), flat)
@@ -233,16 +243,29 @@ def test_the_colour_range_of_rays_covers_a_shift_of_half_a_pixel():
     # of it is 0, the one it crosses may be either, as it may for a tracer whose rays are shifted.
     side = check.FINE
     fine = np.zeros((4 * side, 16 * side, 3))
-    fine[:, int(10.5 * side):] = 1.0
+    fine[:, int(10.5 * side) :] = 1.0
     low, high = check.range_of_rays(fine)
     assert high[0, :10].max() == 0 and low[0, 11:].min() == 1  # left of the edge, right of it
-    assert low[0, 10].max() == 0 and high[0, 10].min() == 1     # the pixel the edge crosses: either
+    assert low[0, 10].max() == 0 and high[0, 10].min() == 1  # the pixel the edge crosses: either
 
 
 # ---- check: bad input, one line, exit status 2, no heat map ------------------------------------
 
-@pytest.mark.parametrize("case", ["missing", "not_an_image", "jpeg", "unknown_stage", "no_stage",
-                                  "stage_and_scene", "map_not_png", "linear_exr", "map_is_the_image"])
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        "missing",
+        "not_an_image",
+        "jpeg",
+        "unknown_stage",
+        "no_stage",
+        "stage_and_scene",
+        "map_not_png",
+        "linear_exr",
+        "map_is_the_image",
+    ],
+)
 def test_bad_input_is_one_line_and_status_2(case, renders, tmp_path, capsys):
     image = tmp_path / "mine.png"
     image.write_bytes((renders / "own04.png").read_bytes())
@@ -269,9 +292,11 @@ def test_bad_input_is_one_line_and_status_2(case, renders, tmp_path, capsys):
 
 def test_bad_input_in_a_fresh_process_has_no_traceback(tmp_path):
     (tmp_path / "notes.png").write_text("not an image")
-    for argv, message in ((["check", tmp_path / "notes.png", "--stage", "04"], "not an EXR or PNG image file"),
-                          (["check", tmp_path / "notes.png", "--stage", "99"], "no such stage"),
-                          (["check", tmp_path / "notes.png", "--stage", "04", "--nope"], "unrecognized arguments")):
+    for argv, message in (
+        (["check", tmp_path / "notes.png", "--stage", "04"], "not an EXR or PNG image file"),
+        (["check", tmp_path / "notes.png", "--stage", "99"], "no such stage"),
+        (["check", tmp_path / "notes.png", "--stage", "04", "--nope"], "unrecognized arguments"),
+    ):
         result = whitted_cli(*argv, timeout=120)
         assert result.returncode == 2 and result.stdout == "", result
         assert result.stderr.count("\n") == 1 and message in result.stderr, result.stderr

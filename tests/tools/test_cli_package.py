@@ -43,8 +43,9 @@ def modules_imported(*args) -> tuple[subprocess.CompletedProcess, set[str]]:
     imported."""
     import json
 
-    result = subprocess.run([sys.executable, "-c", LISTING_MODULES, *args], capture_output=True, text=True,
-                            cwd=ROOT, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", LISTING_MODULES, *args], capture_output=True, text=True, cwd=ROOT, timeout=120
+    )
     return result, set(json.loads(result.stderr.strip().splitlines()[-1]))
 
 
@@ -68,8 +69,13 @@ def test_help_of_each_command_loads_neither_mitsuba_drjit_nor_numpy(command):
 
 @pytest.mark.parametrize("args", [["--version"], ["--help"], *[[c, "--help"] for c in COMMAND_NAMES]])
 def test_the_parser_builds_where_mitsuba_drjit_and_numpy_are_not_installed(args):
-    result = subprocess.run([sys.executable, "-c", WITHOUT_HEAVY.format(heavy=HEAVY), *args],
-                            capture_output=True, text=True, cwd=ROOT, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", WITHOUT_HEAVY.format(heavy=HEAVY), *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert result.returncode == 0 and result.stderr == "", result.stderr
     assert result.stdout.startswith("whitted 0." if args == ["--version"] else "usage: whitted")
 
@@ -77,15 +83,20 @@ def test_the_parser_builds_where_mitsuba_drjit_and_numpy_are_not_installed(args)
 def test_a_command_run_without_its_packages_is_still_one_line():
     """Past the parser, a render needs Mitsuba: where it is missing, the command says so in one
     line (exit 2), as for any missing run-time package, or at least never in a traceback."""
-    result = subprocess.run([sys.executable, "-c", WITHOUT_HEAVY.format(heavy=("flip_evaluator",)), "compare",
-                             "a.exr", "b.exr"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", WITHOUT_HEAVY.format(heavy=("flip_evaluator",)), "compare", "a.exr", "b.exr"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
     assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
     assert "flip-evaluator" in result.stderr and "not installed" in result.stderr
 
 
 def readme_section(title: str) -> str:
     text = (ROOT / "README.md").read_text()
-    return text[text.index(f"\n## {title}\n"):].split("\n## ", 2)[1]
+    return text[text.index(f"\n## {title}\n") :].split("\n## ", 2)[1]
 
 
 def test_readme_synopsis_is_the_one_argparse_prints():

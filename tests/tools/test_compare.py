@@ -10,15 +10,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pytest
-
-from whitted.tools.cli.compare import run
-from whitted.tools.cli import parser
-from whitted.tools.compare import METRICS, compare_files, compare_images
 from whitted.errors import WhittedError
 from whitted.images.exr import encode_exr
 from whitted.images.png import read_png
+from whitted.tools.cli import parser
+from whitted.tools.cli.compare import run
+from whitted.tools.compare import METRICS, compare_files, compare_images
+
+import numpy as np
+import pytest
 
 PLUGINS = Path(__file__).resolve().parents[2] / "plugins"
 
@@ -41,6 +41,7 @@ def exr(tmp_path, name, image) -> Path:
 
 # ---- The metrics -------------------------------------------------------------------------------
 
+
 def test_identical_images_give_zero_everywhere():
     image = gradient()
     metrics = compare_images(image, image.copy())
@@ -53,10 +54,10 @@ def test_identical_images_give_zero_everywhere():
 def test_a_known_difference():
     a = np.full((10, 10, 3), 0.5)
     b = a.copy()
-    b[2, 3:7, 0] += 0.1      # 4 pixels: +0.1 in red
-    b[8, 8, 1] -= 0.005      # 1 pixel below the 0.01 threshold
+    b[2, 3:7, 0] += 0.1  # 4 pixels: +0.1 in red
+    b[8, 8, 1] -= 0.005  # 1 pixel below the 0.01 threshold
     metrics = compare_images(a, b)
-    squares = 4 * 0.1 ** 2 + 0.005 ** 2
+    squares = 4 * 0.1**2 + 0.005**2
     assert metrics["rmse"] == pytest.approx(math.sqrt(squares / 300), rel=1e-9)
     assert metrics["mean_abs"] == pytest.approx((4 * 0.1 + 0.005) / 300, rel=1e-9)
     assert metrics["max_abs"] == pytest.approx(0.1, rel=1e-9)
@@ -128,6 +129,7 @@ def test_not_an_rgb_image():
 
 # ---- Files -------------------------------------------------------------------------------------
 
+
 def test_compare_files_reads_both_files_and_scores_what_differs(tmp_path):
     a = exr(tmp_path, "a.exr", gradient())
     same = compare_files(a, exr(tmp_path, "same.exr", gradient()))
@@ -156,6 +158,7 @@ def test_compare_files_errors_name_the_file(tmp_path):
 
 
 # ---- The command -------------------------------------------------------------------------------
+
 
 def test_run_exit_status(tmp_path, capsys):
     a = exr(tmp_path, "a.exr", gradient())
@@ -260,13 +263,23 @@ def test_the_command_in_a_fresh_process(tmp_path):
     b = exr(tmp_path, "b.exr", changed)
     code = "import sys\nfrom whitted.tools.cli import main\nsys.exit(main(sys.argv[1:]))\n"
     env = dict(os.environ, PYTHONPATH=str(PLUGINS))
-    differ = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(b), "--max-flip", "0", "--json"],
-                            capture_output=True, text=True, env=env, timeout=120)
+    differ = subprocess.run(
+        [sys.executable, "-c", code, "compare", str(a), str(b), "--max-flip", "0", "--json"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
     assert differ.returncode == 1, differ.stderr
     assert json.loads(differ.stdout)["flip_mean"] > 0
     assert "Warning" not in differ.stderr and "SciPy" not in differ.stderr
-    equal = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(a), "--max-flip", "0"],
-                           capture_output=True, text=True, env=env, timeout=120)
+    equal = subprocess.run(
+        [sys.executable, "-c", code, "compare", str(a), str(a), "--max-flip", "0"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
     assert equal.returncode == 0, equal.stderr
     assert equal.stderr == ""
 
@@ -279,10 +292,15 @@ def test_a_truncated_exr_is_one_line_and_no_noise_from_openexr(cut, tmp_path):
     a = exr(tmp_path, "a.exr", rng.random((64, 64, 3)))
     data = a.read_bytes()
     cut_file = tmp_path / "cut.exr"
-    cut_file.write_bytes(data[:int(len(data) * cut)])
+    cut_file.write_bytes(data[: int(len(data) * cut)])
     code = "import sys\nfrom whitted.tools.cli import main\nsys.exit(main(sys.argv[1:]))\n"
-    result = subprocess.run([sys.executable, "-c", code, "compare", str(a), str(cut_file)], capture_output=True,
-                            text=True, env=dict(os.environ, PYTHONPATH=str(PLUGINS)), timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", code, "compare", str(a), str(cut_file)],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, PYTHONPATH=str(PLUGINS)),
+        timeout=120,
+    )
     assert result.returncode == 2
     assert result.stdout == ""
     lines = result.stderr.strip().splitlines()

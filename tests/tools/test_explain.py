@@ -91,8 +91,10 @@ def test_the_brief_pixel_through_the_glass_sphere_shows_both_interfaces_and_the_
 
 
 def test_a_miss_is_a_node_without_a_hit_and_a_scene_without_a_light_has_only_ambient(tmp_path):
-    wall = ('<shape type="rectangle"><transform name="to_world"><scale value="0.5"/><translate z="-3"/>'
-            '</transform><bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>')
+    wall = (
+        '<shape type="rectangle"><transform name="to_world"><scale value="0.5"/><translate z="-3"/>'
+        '</transform><bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></shape>'
+    )
     path = write_scene(tmp_path, scene_xml(wall, integrator='<rgb name="background" value="0.1, 0.2, 0.3"/>'))
     with pytest.warns(RuntimeWarning, match="no light"):
         centre = explained(path, "4,4")
@@ -120,32 +122,44 @@ def test_max_depth_1_spawns_no_branch_and_32_follows_two_facing_mirrors_to_the_e
 
 
 def test_explain_prints_the_tree_as_text_and_json_and_draws_it(tmp_path):
-    text = whitted_cli("explain", "brief", "--size", "64x48", "--pixel", "30,20", "--plot",
-                       tmp_path / "tree.png", cwd=tmp_path)
+    text = whitted_cli(
+        "explain", "brief", "--size", "64x48", "--pixel", "30,20", "--plot", tmp_path / "tree.png", cwd=tmp_path
+    )
     assert text.returncode == 0, text.stderr
     out = text.stdout
     assert out.startswith("pixel 30,20 of ") and "the mean of 4 camera rays" in out
-    for words in ("camera ray (depth 1): hit 'glass_sphere'", "refracted ray (depth 2)", "reflected ray",
-                  "pass-through ray", "shadow ray toward 'light'", "n.l = ", "contributes"):
+    for words in (
+        "camera ray (depth 1): hit 'glass_sphere'",
+        "refracted ray (depth 2)",
+        "reflected ray",
+        "pass-through ray",
+        "shadow ray toward 'light'",
+        "n.l = ",
+        "contributes",
+    ):
         assert words in out, words
     from PIL import Image
 
     assert Image.open(tmp_path / "tree.png").size[0] > 400
-    record = json.loads(whitted_cli("explain", "brief", "--size", "64x48", "--pixel", "30,20", "--json",
-                                    cwd=tmp_path).stdout)
+    record = json.loads(
+        whitted_cli("explain", "brief", "--size", "64x48", "--pixel", "30,20", "--json", cwd=tmp_path).stdout
+    )
     assert record["pixel"] == [30, 20] and record["camera_rays"] == 4 and len(record["rays"]) == 4
     assert record["rays"][0]["kind"] == "camera" and record["rays"][0]["hit"]["shape"] == "glass_sphere"
     assert abs(np.mean([ray["value"] for ray in record["rays"]], axis=0) - record["value"]).max() < 1e-9
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--pixel", "a,b"], "--pixel 'a,b': expected X,Y"),
-    (["--pixel", "12"], "--pixel '12': expected X,Y"),
-    (["--pixel", "64,0"], "--pixel 64,0: outside the 64x48 film"),
-    (["--pixel=-1,3"], "--pixel -1,3: outside the 64x48 film"),
-    (["--pixel", "1,1", "--ray", "5"], "--ray 5: the pixel has 4 camera rays"),
-    (["--pixel", "1,1", "--plot", "tree.jpg"], "--plot tree.jpg: the tree is drawn as PNG"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--pixel", "a,b"], "--pixel 'a,b': expected X,Y"),
+        (["--pixel", "12"], "--pixel '12': expected X,Y"),
+        (["--pixel", "64,0"], "--pixel 64,0: outside the 64x48 film"),
+        (["--pixel=-1,3"], "--pixel -1,3: outside the 64x48 film"),
+        (["--pixel", "1,1", "--ray", "5"], "--ray 5: the pixel has 4 camera rays"),
+        (["--pixel", "1,1", "--plot", "tree.jpg"], "--plot tree.jpg: the tree is drawn as PNG"),
+    ],
+)
 def test_bad_explain_arguments_are_one_line_and_exit_2(args, words, tmp_path):
     result = whitted_cli("explain", "brief", "--size", "64x48", *args, cwd=tmp_path)
     assert result.returncode == 2, result.stderr

@@ -116,8 +116,30 @@ def test_mutated_scenes_end_in_an_image_or_one_clear_error(tmp_path):
 # ---- -D values -----------------------------------------------------------------------------------
 
 DEFINE_CASES = int(os.environ.get("WHITTED_FUZZ_DEFINES", "48"))
-DEFINE_VALUES = ["abc", "", "-1", "0", "-0", "nan", "inf", "-inf", "1e30", "1e-30", "2.5", "0x10", "4294967297",
-                 "2147483648", "99999999999999999999", "$spp", "${width}", " 3", "1", "3", "16", "64"]
+DEFINE_VALUES = [
+    "abc",
+    "",
+    "-1",
+    "0",
+    "-0",
+    "nan",
+    "inf",
+    "-inf",
+    "1e30",
+    "1e-30",
+    "2.5",
+    "0x10",
+    "4294967297",
+    "2147483648",
+    "99999999999999999999",
+    "$spp",
+    "${width}",
+    " 3",
+    "1",
+    "3",
+    "16",
+    "64",
+]
 DEFINE_SCENES = [SCENES / "brief.xml", *sorted((SCENES / "stages").glob("*.xml"))]
 
 
@@ -163,8 +185,12 @@ def test_mutated_defines_end_in_an_image_or_one_line_naming_the_parameter(tmp_pa
                 problems.append(f"{what}: exit 0 without a finite, non-negative image")
         elif result.returncode == 2:
             errors += 1
-            if (len(lines) != 1 or not lines[0].startswith("whitted: error: ") or "Traceback" in result.stderr
-                    or not any(name in lines[0] for name in names)):
+            if (
+                len(lines) != 1
+                or not lines[0].startswith("whitted: error: ")
+                or "Traceback" in result.stderr
+                or not any(name in lines[0] for name in names)
+            ):
                 problems.append(f"{what}: exit 2 but stderr {result.stderr!r}")
             if out.exists():
                 problems.append(f"{what}: exit 2 left {out.name}")
@@ -228,8 +254,13 @@ def test_updated_parameters_of_our_plugins_are_refused_in_one_line_or_render_fin
     """params.update() with garbage, huge, negative or NaN values of phong, passthrough and the
     textures (seeded): each is refused by a one-line PluginParameterError that names the
     parameter, or the scene renders finite and non-negative."""
-    result = subprocess.run([sys.executable, "-c", UPDATES, str(SCENES / "brief.xml"), str(UPDATE_CASES), "77"],
-                            capture_output=True, text=True, timeout=900, cwd=tmp_path)
+    result = subprocess.run(
+        [sys.executable, "-c", UPDATES, str(SCENES / "brief.xml"), str(UPDATE_CASES), "77"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     import json
 
@@ -241,13 +272,18 @@ def test_updated_parameters_of_our_plugins_are_refused_in_one_line_or_render_fin
             refused += 1
             message, parts = record["refused"], record["key"].split(".")
             named = {".".join(parts[i:j]) for i in range(len(parts)) for j in range(i + 1, len(parts) + 1)}
-            if (record["kind"] != "PluginParameterError" or "\n" in message.strip()
-                    or not any(f"'{name}'" in message for name in named)):
+            if (
+                record["kind"] != "PluginParameterError"
+                or "\n" in message.strip()
+                or not any(f"'{name}'" in message for name in named)
+            ):
                 problems.append(f"{record['key']} = {record['value']}: refused as {record['kind']}: {message!r}")
         else:
             rendered += 1
             if not record["finite"] or record["minimum"] < 0:
-                problems.append(f"{record['key']} = {record['value']}: accepted, and rendered "
-                                f"{'non-finite' if not record['finite'] else 'negative'} pixels")
+                problems.append(
+                    f"{record['key']} = {record['value']}: accepted, and rendered "
+                    f"{'non-finite' if not record['finite'] else 'negative'} pixels"
+                )
     assert not problems, f"{len(problems)} of {UPDATE_CASES} updates went wrong:\n" + "\n".join(problems[:20])
     assert refused > UPDATE_CASES // 10 and rendered > UPDATE_CASES // 10, (refused, rendered)

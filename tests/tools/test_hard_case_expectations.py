@@ -18,10 +18,10 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from whitted.render import render_file
+
 import numpy as np
 import pytest
-
-from whitted.render import render_file
 
 ROOT = Path(__file__).resolve().parents[2]
 HARD = ROOT / "scenes" / "hard"
@@ -29,8 +29,10 @@ README = HARD / "README.md"
 ENGINES = ("llvm_ad_rgb", "reference")
 
 NUMBER = r"-?\d+(?:\.\d+)?(?:e-?\d+)?"
-CLAIM = re.compile(rf"\((\d+), (\d+)\)(?: with (\w+=[^\s,=]+(?:, \w+=[^\s,=]+)*))? = "
-                   rf"(\({NUMBER}, {NUMBER}, {NUMBER}\)|{NUMBER}) ± ({NUMBER})")
+CLAIM = re.compile(
+    rf"\((\d+), (\d+)\)(?: with (\w+=[^\s,=]+(?:, \w+=[^\s,=]+)*))? = "
+    rf"(\({NUMBER}, {NUMBER}, {NUMBER}\)|{NUMBER}) ± ({NUMBER})"
+)
 
 # tir_slab has no light on purpose: the loader says so with a RuntimeWarning.
 pytestmark = pytest.mark.filterwarnings("ignore:.*the scene has no light:RuntimeWarning")
@@ -38,16 +40,23 @@ pytestmark = pytest.mark.filterwarnings("ignore:.*the scene has no light:Runtime
 
 # ---- Reading the table -------------------------------------------------------------------------
 
+
 def parse_claims(answer: str) -> list[dict]:
     """The values of one answer cell: [{x, y, extra, value (3,), tolerance, text}]."""
     claims = []
     for match in CLAIM.finditer(answer):
         x, y, extra, value, tolerance = match.groups()
         numbers = [float(v) for v in value.strip("()").split(",")]
-        claims.append({"x": int(x), "y": int(y),
-                       "extra": dict(pair.split("=") for pair in extra.split(", ")) if extra else {},
-                       "value": np.broadcast_to(np.array(numbers), (3,)), "tolerance": float(tolerance),
-                       "text": match.group(0)})
+        claims.append(
+            {
+                "x": int(x),
+                "y": int(y),
+                "extra": dict(pair.split("=") for pair in extra.split(", ")) if extra else {},
+                "value": np.broadcast_to(np.array(numbers), (3,)),
+                "tolerance": float(tolerance),
+                "text": match.group(0),
+            }
+        )
     return claims
 
 
@@ -92,17 +101,19 @@ def mismatches(claims: list[dict], image_for) -> list[str]:
         image = image_for(claim["extra"])
         bad = ~np.isfinite(image).all(axis=-1)
         if bad.any():
-            problems.append(f"{int(bad.sum())} pixels not finite, first at (x, y) = "
-                            f"{tuple(int(v) for v in np.argwhere(bad)[0][::-1])}")
+            problems.append(
+                f"{int(bad.sum())} pixels not finite, first at (x, y) = "
+                f"{tuple(int(v) for v in np.argwhere(bad)[0][::-1])}"
+            )
         pixel = image[claim["y"], claim["x"]]
         error = float(np.abs(pixel - claim["value"]).max())
         if not error <= claim["tolerance"]:
-            problems.append(f"{claim['text']}: the render gives {np.round(pixel, 6).tolist()} "
-                            f"(off by {error:.3g})")
+            problems.append(f"{claim['text']}: the render gives {np.round(pixel, 6).tolist()} (off by {error:.3g})")
     return problems
 
 
 # ---- The table and the scenes ------------------------------------------------------------------
+
 
 def test_every_hard_case_has_a_row_and_every_row_a_scene():
     scenes = {path.stem for path in HARD.glob("*.xml")}
@@ -114,8 +125,9 @@ def test_every_hard_case_has_a_row_and_every_row_a_scene():
 def test_every_value_of_a_row_is_read(name):
     answer, claims = TABLE[name]
     assert claims, f"{name}: the row states no value the test can read"
-    assert answer.count("±") == len(claims), (f"{name}: {answer.count('±')} '±' in the row but "
-                                              f"{len(claims)} values read: {[c['text'] for c in claims]}")
+    assert answer.count("±") == len(claims), (
+        f"{name}: {answer.count('±')} '±' in the row but {len(claims)} values read: {[c['text'] for c in claims]}"
+    )
     size = 33
     for claim in claims:
         assert 0 <= claim["x"] < size and 0 <= claim["y"] < size, claim["text"]
@@ -131,6 +143,7 @@ def test_the_readme_values_hold(name, engine):
 
 
 # ---- The check can fail ------------------------------------------------------------------------
+
 
 def test_a_value_off_by_twice_its_tolerance_is_reported():
     claims = parse_claims("(3, 1) = (0.25, 0.5, 0.75) ± 1e-4; (0, 2) with max_depth=2 = 0.1 ± 1e-3")

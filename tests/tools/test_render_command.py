@@ -2,12 +2,7 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 from conftest import SCENES, whitted_cli
-
 
 
 def test_render_writes_exr_and_png_and_a_statistics_line(tmp_path):
@@ -24,8 +19,15 @@ def test_render_writes_exr_and_png_and_a_statistics_line(tmp_path):
 
 
 def test_llvm_too_old_falls_back_to_scalar_with_one_warning(tmp_path):
-    result = whitted_cli("render", str(SCENES / "stages" / "02_diffuse.xml"), "-o", str(tmp_path / "x.exr"),
-                      "--size", "8x8", env={"WHITTED_FAKE_LLVM_VERSION": "15.0.6"})
+    result = whitted_cli(
+        "render",
+        str(SCENES / "stages" / "02_diffuse.xml"),
+        "-o",
+        str(tmp_path / "x.exr"),
+        "--size",
+        "8x8",
+        env={"WHITTED_FAKE_LLVM_VERSION": "15.0.6"},
+    )
     assert result.returncode == 0, result.stderr
     warnings = [line for line in result.stderr.splitlines() if line.startswith("whitted: warning")]
     assert len(warnings) == 1 and "scalar_rgb" in warnings[0] and "libllvm19" in warnings[0]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 from conftest import SCENES, whitted_cli
 
 
@@ -23,8 +22,9 @@ def test_stages_with_layers_puts_each_stage_and_its_layers_on_a_row(tmp_path):
     folder.mkdir()
     for name in ("02_diffuse.xml", "04_shadows.xml"):
         shutil.copy(SCENES / "stages" / name, folder / name)
-    result = whitted_cli("stages", "--scenes", folder, "--out", tmp_path / "out", "--size", "16x16",
-                         "--layers", cwd=tmp_path)
+    result = whitted_cli(
+        "stages", "--scenes", folder, "--out", tmp_path / "out", "--size", "16x16", "--layers", cwd=tmp_path
+    )
     assert result.returncode == 0, result.stderr
     from whitted.images.exr import read_exr_header
     from whitted.images.png import read_png

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import csv
 import json
+
 import numpy as np
 import pytest
 
 from conftest import SCENES
-
 
 BRIEF = SCENES / "brief.xml"
 
@@ -29,8 +29,16 @@ def small_study(tmp_path_factory):
     from whitted.tools.study.sweep import run_study
 
     out = tmp_path_factory.mktemp("study")
-    report = run_study(SCENES / "stages" / "08_refraction.xml", size="24x24", out=out, repeat=1,
-                       variant="llvm_ad_rgb", check=True, check_side=16, physical_spp=16)
+    report = run_study(
+        SCENES / "stages" / "08_refraction.xml",
+        size="24x24",
+        out=out,
+        repeat=1,
+        variant="llvm_ad_rgb",
+        check=True,
+        check_side=16,
+        physical_spp=16,
+    )
     return out, report
 
 
@@ -80,8 +88,13 @@ def test_study_refuses_a_size_of_another_shape(tmp_path):
 def test_pareto_front_keeps_only_unbeaten_runs():
     from whitted.tools.study.report import pareto
 
-    rows = [{"time_s": 1, "flip": 0.5}, {"time_s": 2, "flip": 0.6}, {"time_s": 3, "flip": 0.1},
-            {"time_s": 0.5, "flip": 0.9}, {"time_s": 4, "flip": None}]
+    rows = [
+        {"time_s": 1, "flip": 0.5},
+        {"time_s": 2, "flip": 0.6},
+        {"time_s": 3, "flip": 0.1},
+        {"time_s": 0.5, "flip": 0.9},
+        {"time_s": 4, "flip": None},
+    ]
     assert [(r["time_s"], r["flip"]) for r in pareto(rows)] == [(0.5, 0.9), (1, 0.5), (3, 0.1)]
 
 
@@ -98,10 +111,10 @@ def test_study_has_the_physical_models_row_outside_the_pareto_front(small_study)
 
 
 def test_kernel_history_is_off_after_a_render_that_fails(llvm, monkeypatch):
+    from whitted.render import render_file
+
     import drjit as dr
     import mitsuba as mi
-
-    from whitted.render import render_file
 
     def failing(*args, **kwargs):
         raise RuntimeError("out of memory")
@@ -113,9 +126,9 @@ def test_kernel_history_is_off_after_a_render_that_fails(llvm, monkeypatch):
 
 
 def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, monkeypatch):
-    import mitsuba as mi
-
     from whitted.tools import physical
+
+    import mitsuba as mi
 
     scene = loaded(SCENES / "stages" / "04_shadows.xml", width=16, height=16)
     params = mi.traverse(scene)
@@ -135,7 +148,14 @@ def test_physical_row_leaves_the_light_as_it_was_even_when_interrupted(llvm, mon
 def test_study_of_a_scene_without_a_light_leaves_out_the_physical_row(tmp_path):
     from whitted.tools.study.sweep import run_study
 
-    report = run_study(SCENES / "stages" / "01_flat.xml", size="8x8", out=tmp_path, repeat=1,
-                       variant="llvm_ad_rgb", check=False, show_progress=False)
+    report = run_study(
+        SCENES / "stages" / "01_flat.xml",
+        size="8x8",
+        out=tmp_path,
+        repeat=1,
+        variant="llvm_ad_rgb",
+        check=False,
+        show_progress=False,
+    )
     assert (tmp_path / "study.json").is_file()
     assert not [row for row in report["runs"] if row["knob"] == "physical"]

@@ -75,8 +75,9 @@ def define():
                 params.fail("passthrough", "bsdf", "takes at most one nested bsdf")
             for name, _ in nested:
                 props.mark_queried(name)
-            self.nested = nested[0][1] if nested else mi.load_dict(
-                {"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
+            self.nested = (
+                nested[0][1] if nested else mi.load_dict({"type": "phong", "diffuse_reflectance": 1.0}, parallel=False)
+            )
             params.reject_unknown(props, "passthrough")
             self._accepted = params.Accepted(self, (), (("transmittance", "value"),))
             self._read_lobes()
@@ -89,10 +90,11 @@ def define():
             self.m_components = nested + [null]
             self.m_flags = int(self.nested.flags()) | int(null)
 
-        def parameters_changed(self, keys=[]):
+        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
             named = params.who(self, "passthrough")
-            self._accepted.update(named, lambda: params.check_texture(
-                named, "transmittance", self.transmittance, unit=True))
+            self._accepted.update(
+                named, lambda: params.check_texture(named, "transmittance", self.transmittance, unit=True)
+            )
             self._read_lobes()  # the nested BSDF's lobes may have changed
 
         # ---- What the scene inspection asks ----
@@ -138,8 +140,7 @@ def define():
             bs, weight = dr.zeros(mi.BSDFSample3f), mi.Spectrum(0.0)
             if nested_enabled:
                 # (a literal: dr.one_minus_epsilon() takes no Python float, scalar variants' Float)
-                rescaled = dr.clip((sample1 - p_null) / dr.maximum(p_nested, 1e-30), 0.0,
-                                   ONE_MINUS_EPSILON)
+                rescaled = dr.clip((sample1 - p_null) / dr.maximum(p_nested, 1e-30), 0.0, ONE_MINUS_EPSILON)
                 bs, weight = self.nested.sample(ctx, si, rescaled, sample2, active & (sample1 >= p_null))
                 weight = weight * (1.0 - transmittance) / dr.maximum(p_nested, 1e-30)
                 bs.pdf = bs.pdf * p_nested
@@ -147,8 +148,7 @@ def define():
             bs.pdf = dr.select(choose_null, p_null, bs.pdf)
             bs.eta = dr.select(choose_null, 1.0, bs.eta)
             bs.sampled_type = dr.select(choose_null, mi.UInt32(+mi.BSDFFlags.Null), bs.sampled_type)
-            bs.sampled_component = dr.select(choose_null, mi.UInt32(self.null_index),
-                                             bs.sampled_component)
+            bs.sampled_component = dr.select(choose_null, mi.UInt32(self.null_index), bs.sampled_component)
             weight = dr.select(choose_null, transmittance / dr.maximum(p_null, 1e-30), weight)
             return bs, dr.select(active & (bs.pdf > 0), weight, 0.0)
 

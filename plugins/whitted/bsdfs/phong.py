@@ -92,8 +92,7 @@ DIFFUSE, GLOSSY, MIRROR = 0, 1, 2  # component indices (fixed, whichever lobes a
 
 def define():
     sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
-    lobe_flags = (mi.BSDFFlags.DiffuseReflection, mi.BSDFFlags.GlossyReflection,
-                  mi.BSDFFlags.DeltaReflection)
+    lobe_flags = (mi.BSDFFlags.DiffuseReflection, mi.BSDFFlags.GlossyReflection, mi.BSDFFlags.DeltaReflection)
 
     class Phong(mi.BSDF):
         __doc__ = __doc__
@@ -102,16 +101,15 @@ def define():
             super().__init__(props)
             self.diffuse = params.texture(props, "phong", "diffuse_reflectance", 0.5)
             self.specular = params.opaque(mi.Color3f(params.colour(props, "phong", "specular_reflectance", 1.0)))
-            self.exponent = params.opaque(mi.Float(params.number(props, "phong", "exponent", 50.0,
-                                                          minimum=0.0, exclusive=True)))
-            self.reflectivity = params.opaque(mi.Color3f(params.colour(props, "phong", "reflectivity", 0.0,
-                                                                unit=True)))
+            self.exponent = params.opaque(
+                mi.Float(params.number(props, "phong", "exponent", 50.0, minimum=0.0, exclusive=True))
+            )
+            self.reflectivity = params.opaque(mi.Color3f(params.colour(props, "phong", "reflectivity", 0.0, unit=True)))
             params.reject_unknown(props, "phong")
             self.m_components = [flag | sides for flag in lobe_flags]
             self._specular_spectrum = params.Upsampled(self.specular)
             self._reflectivity_spectrum = params.Upsampled(self.reflectivity)
-            self._accepted = params.Accepted(self, ("specular", "exponent", "reflectivity"),
-                                            (("diffuse", "value"),))
+            self._accepted = params.Accepted(self, ("specular", "exponent", "reflectivity"), (("diffuse", "value"),))
             self._read_lobes()
 
         def _read_lobes(self):
@@ -125,7 +123,7 @@ def define():
                     flags |= int(flag)
             self.m_flags = (flags or int(mi.BSDFFlags.DiffuseReflection)) | int(sides)
 
-        def parameters_changed(self, keys=[]):
+        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
             named = params.who(self, "phong")
 
             def check():  # the constructor's rules
@@ -180,20 +178,28 @@ def define():
             proportion to the channel means of kd (at si), ks and reflectivity, over the lobes
             that are present and that ``ctx`` enables."""
             zero = mi.Float(0.0)
-            diffuse = dr.mean(self.diffuse.eval(si, active)) if self.has_diffuse and \
-                ctx.is_enabled(mi.BSDFFlags.DiffuseReflection, DIFFUSE) else zero
-            glossy = dr.mean(self.specular) if self.has_glossy and \
-                ctx.is_enabled(mi.BSDFFlags.GlossyReflection, GLOSSY) else zero
-            mirror = dr.mean(self.reflectivity) if self.has_mirror and \
-                ctx.is_enabled(mi.BSDFFlags.DeltaReflection, MIRROR) else zero
+            diffuse = (
+                dr.mean(self.diffuse.eval(si, active))
+                if self.has_diffuse and ctx.is_enabled(mi.BSDFFlags.DiffuseReflection, DIFFUSE)
+                else zero
+            )
+            glossy = (
+                dr.mean(self.specular)
+                if self.has_glossy and ctx.is_enabled(mi.BSDFFlags.GlossyReflection, GLOSSY)
+                else zero
+            )
+            mirror = (
+                dr.mean(self.reflectivity)
+                if self.has_mirror and ctx.is_enabled(mi.BSDFFlags.DeltaReflection, MIRROR)
+                else zero
+            )
             total = diffuse + glossy + mirror
             scale = dr.select(total > 0, dr.rcp(dr.maximum(total, 1e-30)), 0.0)
             return diffuse * scale, glossy * scale, mirror * scale
 
         def glossy_pdf(self, cos_alpha):
             """Density of the cos^e warp around the mirror direction: (e + 1) / (2 pi) cos^e a."""
-            return (self.exponent + 1.0) * dr.inv_two_pi * dr.power(dr.maximum(cos_alpha, 0.0),
-                                                                     self.exponent)
+            return (self.exponent + 1.0) * dr.inv_two_pi * dr.power(dr.maximum(cos_alpha, 0.0), self.exponent)
 
         def _upper(self, si):
             """(side of wi: +-1, wi turned into the upper hemisphere): both sides are alike."""
@@ -239,28 +245,35 @@ def define():
                 sin_alpha = dr.safe_sqrt(1.0 - dr.square(cos_alpha))
                 sin_phi, cos_phi = dr.sincos(dr.two_pi * sample2.y)
                 around_mirror = mi.Frame3f(mirror_dir).to_world(
-                    mi.Vector3f(sin_alpha * cos_phi, sin_alpha * sin_phi, cos_alpha))
+                    mi.Vector3f(sin_alpha * cos_phi, sin_alpha * sin_phi, cos_alpha)
+                )
                 wo = dr.select(choose_diffuse, wo, around_mirror)
             wo = dr.select(choose_mirror, mirror_dir, wo)
 
             # ---- Its weight: the smooth lobes' mixture, or the mirror's ----
             value, pdf = self._smooth(ctx, si, wi, wo, probabilities, active)
             weight = dr.select(pdf > 0, value / dr.maximum(pdf, 1e-30), 0.0)
-            mirror_weight = (self.mirror(si) * self.energy_scale(si, self.diffuse.eval(si, active))
-                             / dr.maximum(p_mirror, 1e-30))
+            mirror_weight = (
+                self.mirror(si) * self.energy_scale(si, self.diffuse.eval(si, active)) / dr.maximum(p_mirror, 1e-30)
+            )
             valid = active & (mi.Frame3f.cos_theta(wi) > 0) & (p_diffuse + p_glossy + p_mirror > 0)
 
             bs = dr.zeros(mi.BSDFSample3f)
             bs.wo = mi.Vector3f(wo.x, wo.y, wo.z * side)
             bs.eta = 1.0
             bs.pdf = dr.select(valid, dr.select(choose_mirror, p_mirror, pdf), 0.0)
-            bs.sampled_component = dr.select(choose_mirror, mi.UInt32(MIRROR),
-                                             dr.select(choose_diffuse, mi.UInt32(DIFFUSE),
-                                                       mi.UInt32(GLOSSY)))
-            bs.sampled_type = dr.select(choose_mirror, mi.UInt32(+mi.BSDFFlags.DeltaReflection),
-                                        dr.select(choose_diffuse,
-                                                  mi.UInt32(+mi.BSDFFlags.DiffuseReflection),
-                                                  mi.UInt32(+mi.BSDFFlags.GlossyReflection)))
+            bs.sampled_component = dr.select(
+                choose_mirror, mi.UInt32(MIRROR), dr.select(choose_diffuse, mi.UInt32(DIFFUSE), mi.UInt32(GLOSSY))
+            )
+            bs.sampled_type = dr.select(
+                choose_mirror,
+                mi.UInt32(+mi.BSDFFlags.DeltaReflection),
+                dr.select(
+                    choose_diffuse,
+                    mi.UInt32(+mi.BSDFFlags.DiffuseReflection),
+                    mi.UInt32(+mi.BSDFFlags.GlossyReflection),
+                ),
+            )
             weight = dr.select(choose_mirror, mirror_weight, weight)
             return bs, dr.select(valid & (bs.pdf > 0), weight, 0.0)
 
@@ -268,8 +281,7 @@ def define():
             side, wi = self._upper(si)
             same_side = mi.Frame3f.cos_theta(si.wi) * mi.Frame3f.cos_theta(wo) > 0
             wo_up = mi.Vector3f(wo.x, wo.y, wo.z * side)
-            return self._smooth(ctx, si, wi, wo_up, self.lobe_probabilities(ctx, si, active),
-                                active & same_side)
+            return self._smooth(ctx, si, wi, wo_up, self.lobe_probabilities(ctx, si, active), active & same_side)
 
         def eval(self, ctx, si, wo, active=True):
             return self._eval_pdf(ctx, si, wo, active)[0]
@@ -290,7 +302,9 @@ def define():
             callback.put("reflectivity", self.reflectivity, mi.ParamFlags.Differentiable)
 
         def to_string(self):
-            return (f"Phong[diffuse_reflectance={self.diffuse}, specular_reflectance="
-                    f"{self.specular}, exponent={self.exponent}, reflectivity={self.reflectivity}]")
+            return (
+                f"Phong[diffuse_reflectance={self.diffuse}, specular_reflectance="
+                f"{self.specular}, exponent={self.exponent}, reflectivity={self.reflectivity}]"
+            )
 
     return Phong

@@ -84,26 +84,51 @@ class WhittedResponse:
         """A surface that adds nothing and spawns nothing."""
         zero = mi.Spectrum(0.0)
         d = -si.to_world(si.wi)
-        return WhittedResponse(shaded=mi.Bool(False), phong=mi.Bool(False), albedo=zero, ks=zero,
-                               exponent=mi.Float(1.0), reflect_weight=zero, reflect_dir=d,
-                               refract_weight=zero, refract_dir=d, pass_weight=zero)
+        return WhittedResponse(
+            shaded=mi.Bool(False),
+            phong=mi.Bool(False),
+            albedo=zero,
+            ks=zero,
+            exponent=mi.Float(1.0),
+            reflect_weight=zero,
+            reflect_dir=d,
+            refract_weight=zero,
+            refract_dir=d,
+            pass_weight=zero,
+        )
 
     def as_spectra(self) -> WhittedResponse:
         """This response with every colour a mi.Spectrum: the one type every BSDF's answer must
         have in a virtual call (a spectral variant's arithmetic on a Spectrum and a float can
         give a plain Array4f: mask's opacity). The same values; in rgb the same variables."""
         spectrum = mi.Spectrum
-        return WhittedResponse(self.shaded, self.phong, spectrum(self.albedo), spectrum(self.ks),
-                               self.exponent, spectrum(self.reflect_weight), self.reflect_dir,
-                               spectrum(self.refract_weight), self.refract_dir,
-                               spectrum(self.pass_weight))
+        return WhittedResponse(
+            self.shaded,
+            self.phong,
+            spectrum(self.albedo),
+            spectrum(self.ks),
+            self.exponent,
+            spectrum(self.reflect_weight),
+            self.reflect_dir,
+            spectrum(self.refract_weight),
+            self.refract_dir,
+            spectrum(self.pass_weight),
+        )
 
     def scaled(self, factor) -> WhittedResponse:
         """This response with every term and branch weighted by ``factor`` (a coverage)."""
-        return WhittedResponse(self.shaded, self.phong, self.albedo * factor, self.ks * factor,
-                               self.exponent, self.reflect_weight * factor, self.reflect_dir,
-                               self.refract_weight * factor, self.refract_dir,
-                               self.pass_weight * factor)
+        return WhittedResponse(
+            self.shaded,
+            self.phong,
+            self.albedo * factor,
+            self.ks * factor,
+            self.exponent,
+            self.reflect_weight * factor,
+            self.reflect_dir,
+            self.refract_weight * factor,
+            self.refract_dir,
+            self.pass_weight * factor,
+        )
 
 
 def dispatch_to_bsdf(function, si, ray, active, *args):
@@ -124,8 +149,11 @@ def is_ours(bsdf) -> bool:
 def nested_bsdfs(bsdf) -> list:
     """The BSDFs directly inside a Mitsuba BSDF (twosided's sides, mask's, blendbsdf's ...), in
     the order it holds them."""
-    return [node for node, (parent, _) in mi.traverse(bsdf).hierarchy.items()
-            if parent is bsdf and isinstance(node, mi.BSDF)]
+    return [
+        node
+        for node, (parent, _) in mi.traverse(bsdf).hierarchy.items()
+        if parent is bsdf and isinstance(node, mi.BSDF)
+    ]
 
 
 def transport_mode(units: str):
@@ -164,7 +192,7 @@ def component_sides(bsdf) -> list[tuple[bool, bool]]:
         count = inner[0].component_count()
         return [(True, True)] * count + [(False, False)] * count
     if name == "TwoSidedBRDF":
-        return ([(True, False)] * inner[0].component_count() + [(False, True)] * inner[1].component_count())
+        return [(True, False)] * inner[0].component_count() + [(False, True)] * inner[1].component_count()
     if inner:  # blendbsdf (its two, in order), bumpmap, normalmap (the one inside)
         return [sides for nested in inner for sides in component_sides(nested)]
     if is_plugin(bsdf, "passthrough"):
@@ -192,7 +220,7 @@ def _lobes(bsdf, si, flag, mode, active):
 
 
 QUADRATURE = 4  # the albedo of a glossy lobe: QUADRATURE x QUADRATURE stratified samples
-LATTICE = 5     # the lobe choice of sample k: (5 k mod 16 + 0.5) / 16, unrelated to the grid
+LATTICE = 5  # the lobe choice of sample k: (5 k mod 16 + 0.5) / 16, unrelated to the grid
 
 
 def smooth_albedo(bsdf, si, mode, active):
@@ -211,7 +239,7 @@ def smooth_albedo(bsdf, si, mode, active):
         choice = ((k * LATTICE) % count + 0.5) / count
         sample, value = bsdf.sample(ctx, si, choice, at, active)
         total += dr.select(active & (sample.pdf > 0), value, 0.0)
-    return total / QUADRATURE ** 2
+    return total / QUADRATURE**2
 
 
 def holds_a_mask(bsdf) -> bool:
@@ -222,13 +250,18 @@ def holds_a_mask(bsdf) -> bool:
 def mixed(first: WhittedResponse, second: WhittedResponse, weight) -> WhittedResponse:
     """(1 - weight) first + weight second: the response of a mix of two surfaces."""
     a, b = first.scaled(1.0 - weight), second.scaled(weight)
-    return WhittedResponse(shaded=a.shaded | b.shaded, phong=mi.Bool(False),
-                           albedo=a.albedo + b.albedo, ks=a.ks + b.ks, exponent=a.exponent,
-                           reflect_weight=a.reflect_weight + b.reflect_weight,
-                           reflect_dir=dr.select(dr.any(b.reflect_weight > 0), b.reflect_dir, a.reflect_dir),
-                           refract_weight=a.refract_weight + b.refract_weight,
-                           refract_dir=dr.select(dr.any(b.refract_weight > 0), b.refract_dir, a.refract_dir),
-                           pass_weight=a.pass_weight + b.pass_weight)
+    return WhittedResponse(
+        shaded=a.shaded | b.shaded,
+        phong=mi.Bool(False),
+        albedo=a.albedo + b.albedo,
+        ks=a.ks + b.ks,
+        exponent=a.exponent,
+        reflect_weight=a.reflect_weight + b.reflect_weight,
+        reflect_dir=dr.select(dr.any(b.reflect_weight > 0), b.reflect_dir, a.reflect_dir),
+        refract_weight=a.refract_weight + b.refract_weight,
+        refract_dir=dr.select(dr.any(b.refract_weight > 0), b.refract_dir, a.refract_dir),
+        pass_weight=a.pass_weight + b.pass_weight,
+    )
 
 
 def composed_response(bsdf, si, active, mode):
@@ -251,8 +284,11 @@ def composed_response(bsdf, si, active, mode):
         return None
     if name == "BlendBSDF":
         first, second = nested_bsdfs(bsdf)
-        (weight,) = [node for node, (parent, _) in mi.traverse(bsdf).hierarchy.items()
-                     if parent is bsdf and isinstance(node, mi.Texture)]
+        (weight,) = [
+            node
+            for node, (parent, _) in mi.traverse(bsdf).hierarchy.items()
+            if parent is bsdf and isinstance(node, mi.Texture)
+        ]
         share = dr.clip(weight.eval_1(si, active), 0.0, 1.0)  # as Mitsuba's blendbsdf reads it
         return mixed(stock_response(first, si, active, mode), stock_response(second, si, active, mode), share)
     return None  # a bumpmap or normalmap around a mask: refused when the scene is read (effects);
@@ -270,11 +306,9 @@ def stock_response(bsdf, si, active=True, mode=mi.TransportMode.Importance) -> W
         response.shaded = mi.Bool(True)
         response.albedo = smooth_albedo(bsdf, si, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.DeltaReflection):
-        response.reflect_weight, response.reflect_dir = _lobes(
-            bsdf, si, mi.BSDFFlags.DeltaReflection, mode, active)
+        response.reflect_weight, response.reflect_dir = _lobes(bsdf, si, mi.BSDFFlags.DeltaReflection, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.DeltaTransmission):
-        response.refract_weight, response.refract_dir = _lobes(
-            bsdf, si, mi.BSDFFlags.DeltaTransmission, mode, active)
+        response.refract_weight, response.refract_dir = _lobes(bsdf, si, mi.BSDFFlags.DeltaTransmission, mode, active)
     if mi.has_flag(flags, mi.BSDFFlags.Null):
         response.pass_weight, _ = _lobes(bsdf, si, mi.BSDFFlags.Null, mode, active)
     return response

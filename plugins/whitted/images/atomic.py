@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Callable
 
 from ..errors import WhittedError
 from ..interrupts import held_interrupts, interrupt_held, moment, raise_held_interrupt
-
 
 # ---- The command's outputs ---------------------------------------------------------------------
 
@@ -35,8 +34,8 @@ class Outputs:
 
     def __init__(self):
         self.held: list[tuple[Path, Path]] = []  # (temporary, final), in the order written
-        self.removed: list[Path] = []            # old files the outputs replace with none
-        self.folders: list[Path] = []            # made by the command, deepest last
+        self.removed: list[Path] = []  # old files the outputs replace with none
+        self.folders: list[Path] = []  # made by the command, deepest last
 
     def commit(self) -> list[Path]:
         """Rename every held file into place (Ctrl-C held back meanwhile); returns them."""
@@ -45,8 +44,10 @@ class Outputs:
             try:
                 _rename_into_place(self.held, self.removed)
             except OSError as exc:
-                raise WhittedError(f"{(self.held or [(None, self.removed[0])])[0][1]}: cannot put "
-                                   f"the output in place ({write_failure(exc)})") from None
+                raise WhittedError(
+                    f"{self.held[0][1] if self.held else self.removed[0]}: cannot put "
+                    f"the output in place ({write_failure(exc)})"
+                ) from None
             written, self.held, self.removed = [final for _, final in self.held], [], []
             self.folders = []
         return written
@@ -135,7 +136,7 @@ def write_failure(exc: BaseException) -> str:
     return lines[-1] if lines else type(exc).__name__
 
 
-def _rename_into_place(pairs: list[tuple[Path, Path]], removed: list[Path] = ()) -> None:
+def _rename_into_place(pairs: list[tuple[Path, Path]], removed: Iterable[Path] = ()) -> None:
     umask = os.umask(0)
     os.umask(umask)
     for temp, path in pairs:  # mkstemp makes files private (0600): the usual mode
@@ -145,8 +146,12 @@ def _rename_into_place(pairs: list[tuple[Path, Path]], removed: list[Path] = ())
         Path(path).unlink(missing_ok=True)
 
 
-def write_whole(writers: dict[Path, Callable[[Path], None]], what: str | None = None,
-                parallel: bool = False, removed: list[Path] = ()) -> list[Path]:
+def write_whole(
+    writers: dict[Path, Callable[[Path], None]],
+    what: str | None = None,
+    parallel: bool = False,
+    removed: Iterable[Path] = (),
+) -> list[Path]:
     """Write each ``path`` by calling ``writers[path](temporary path)`` (each on its own thread
     with ``parallel``), then rename them all into place and delete the old files ``removed``
     (which these outputs replace by none) in the same step (inside `all_or_nothing`: when the
@@ -157,12 +162,11 @@ def write_whole(writers: dict[Path, Callable[[Path], None]], what: str | None = 
     try:
         with held_interrupts():
             try:
-                for path in writers:
-                    path = Path(path)
-                    fd, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix,
-                                                dir=path.parent)
+                for name in writers:
+                    path = Path(name)
+                    fd, temp_name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
                     os.close(fd)
-                    temps[path] = named[path] = Path(temp)
+                    temps[path] = named[path] = Path(temp_name)
                 moment("write")
                 if parallel and len(writers) > 1:
                     from concurrent.futures import ThreadPoolExecutor

@@ -29,8 +29,7 @@ def srgb_to_linear(encoded: np.ndarray) -> np.ndarray:
 
 def linear_to_srgb(linear: np.ndarray) -> np.ndarray:
     """Encode linear values to sRGB, clamped to [0, 1] first (NaN shown as 0)."""
-    clamped = np.clip(np.nan_to_num(np.asarray(linear, dtype=np.float64), nan=0.0, posinf=1.0,
-                                    neginf=0.0), 0.0, 1.0)
+    clamped = np.clip(np.nan_to_num(np.asarray(linear, dtype=np.float64), nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
     return np.asarray(colour_science().models.eotf_inverse_sRGB(clamped), dtype=np.float64)
 
 

@@ -17,8 +17,10 @@ def default_channels(image: np.ndarray) -> tuple[str, ...]:
     """The names of an image's channels when none are given: RGB, or RGBA."""
     count = np.shape(image)[-1] if np.ndim(image) == 3 else 0
     if count not in (3, 4):
-        raise WhittedError(f"an image of shape {np.shape(image)} needs its channels named "
-                           f"(only 3, RGB, or 4, RGBA, are named by default)")
+        raise WhittedError(
+            f"an image of shape {np.shape(image)} needs its channels named "
+            f"(only 3, RGB, or 4, RGBA, are named by default)"
+        )
     return ("R", "G", "B", "A")[:count]
 
 
@@ -33,8 +35,7 @@ def exr_channels(pixels: np.ndarray, channels) -> dict:
     return {name: np.ascontiguousarray(pixels[..., k]) for k, name in enumerate(channels)}
 
 
-def encode_exr(path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str] | None = None,
-               channels=None) -> None:
+def encode_exr(path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str] | None = None, channels=None) -> None:
     """Write a linear image (H, W, C) as a float32 EXR file (ZIP, lossless), ``channels`` its
     channels' names (default RGB or RGBA), ``metadata`` as string header attributes. The encoder
     may compress its blocks on every core the process may use (ZIP is most of a render's file
@@ -47,8 +48,7 @@ def encode_exr(path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str
     pixels = np.ascontiguousarray(rgb, dtype=np.float32)
     names = tuple(channels) if channels is not None else default_channels(pixels)
     if pixels.ndim != 3 or pixels.shape[2] != len(names):
-        raise WhittedError(f"an image of shape {pixels.shape} cannot have the {len(names)} channels "
-                           f"{', '.join(names)}")
+        raise WhittedError(f"an image of shape {pixels.shape} cannot have the {len(names)} channels {', '.join(names)}")
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     header.update({key: str(value) for key, value in (metadata or {}).items()})
     with OpenEXR.File(header, exr_channels(pixels, names)) as exr:

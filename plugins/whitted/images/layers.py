@@ -19,9 +19,14 @@ from ..layers import LAYERS
 from .atomic import write_whole
 from .colour import linear_to_srgb
 
-TITLES = {"emitted": "emitted (emitters, background)", "ambient": "ambient (first hit)",
-          "direct": "direct (first hit's lights)", "reflection": "reflection (first branch)",
-          "refraction": "refraction (first branch)", "passthrough": "pass-through (first branch)"}
+TITLES = {
+    "emitted": "emitted (emitters, background)",
+    "ambient": "ambient (first hit)",
+    "direct": "direct (first hit's lights)",
+    "reflection": "reflection (first branch)",
+    "refraction": "refraction (first branch)",
+    "passthrough": "pass-through (first branch)",
+}
 
 
 def layers_of(image: np.ndarray, channels) -> dict[str, np.ndarray]:
@@ -58,8 +63,9 @@ def layer_tiles(image: np.ndarray, channels, title: str) -> list[tuple[np.ndarra
     return tiles
 
 
-def write_sheet(path: str | Path, rows: list[list[tuple[np.ndarray, str]]], columns: int | None = None,
-                dpi: int = 80) -> Path:
+def write_sheet(
+    path: str | Path, rows: list[list[tuple[np.ndarray, str]]], columns: int | None = None, dpi: int = 80
+) -> Path:
     """Write one PNG of titled tiles, whole or not at all: ``rows`` of (linear RGB image, title),
     each row on its own line (or the tiles wrapped ``columns`` to a line when given)."""
     import matplotlib
@@ -69,15 +75,14 @@ def write_sheet(path: str | Path, rows: list[list[tuple[np.ndarray, str]]], colu
 
     if columns is not None:
         tiles = [tile for row in rows for tile in row]
-        rows = [tiles[k:k + columns] for k in range(0, len(tiles), columns)]
+        rows = [tiles[k : k + columns] for k in range(0, len(tiles), columns)]
     width = max(len(row) for row in rows)
     figure, axes = plt.subplots(len(rows), width, figsize=(4 * width, 4.8 * len(rows)), squeeze=False)
     for axis in axes.flat:
         axis.axis("off")
     for row_axes, row in zip(axes, rows):
         for axis, (image, title) in zip(row_axes, row):
-            axis.imshow(linear_to_srgb(np.clip(np.asarray(image, dtype=np.float64), 0, None)),
-                        interpolation="nearest")
+            axis.imshow(linear_to_srgb(np.clip(np.asarray(image, dtype=np.float64), 0, None)), interpolation="nearest")
             axis.set_title(textwrap.fill(title, 46), fontsize=9)
     figure.tight_layout()
     path = Path(path)

@@ -18,8 +18,9 @@ def write_png(path: str | os.PathLike, pixels: np.ndarray, level: int = PNG_LEVE
 
     info = PngImagePlugin.PngInfo()
     info.add(b"sRGB", b"\x00")  # rendering intent: perceptual
-    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(path, format="PNG", pnginfo=info,
-                                                                       compress_level=level)
+    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(
+        path, format="PNG", pnginfo=info, compress_level=level
+    )
 
 
 def read_png(path: str | os.PathLike) -> np.ndarray:
@@ -43,8 +44,9 @@ def read_png(path: str | os.PathLike) -> np.ndarray:
             elif image.mode in ("L", "LA", "RGB", "RGBA"):
                 pixels = np.asarray(image, dtype=np.uint8)
             else:
-                raise WhittedError(f"{path}: unsupported image mode '{image.mode}' (use 8- or 16-bit "
-                                   f"grey, RGB, RGBA or palette)")
+                raise WhittedError(
+                    f"{path}: unsupported image mode '{image.mode}' (use 8- or 16-bit grey, RGB, RGBA or palette)"
+                )
     except WhittedError:
         raise
     except FileNotFoundError:

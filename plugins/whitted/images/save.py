@@ -18,6 +18,7 @@ from .png import write_png
 
 OUTPUT_SUFFIXES = (".exr", ".png")
 
+
 def file_pair(path: str | os.PathLike) -> tuple[Path, Path]:
     """The (EXR, PNG) pair a render writes for ``path`` (ending in .exr or .png)."""
     path = Path(path)
@@ -33,9 +34,9 @@ def output_paths(path: str | os.PathLike) -> tuple[Path, Path]:
     return pair
 
 
-def save_render(path: str | os.PathLike, rgb: np.ndarray,
-                metadata: dict[str, str] | None = None,
-                channels=None, encode=None) -> tuple[Path, Path | None]:
+def save_render(
+    path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str] | None = None, channels=None, encode=None
+) -> tuple[Path, Path | None]:
     """Write ``rgb`` (H, W, C, linear; ``channels`` the names of its C channels, default RGB or
     RGBA) as EXR, every channel, and PNG of its R, G and B beside ``path``; returns both paths
     (the PNG's None when the image has no R, G and B: none is written, and an old one of that
@@ -45,12 +46,12 @@ def save_render(path: str | os.PathLike, rgb: np.ndarray,
     ``encode``, a function of a flat float32 array, where given: the device's curve,
     `whitted.render.develop`; else colour-science's), and the two files are encoded at once, each
     on its own thread (both encoders are C code)."""
+    png_path: Path | None
     exr_path, png_path = file_pair(path)  # (the folder: checked by the caller, before its work)
     image = np.ascontiguousarray(rgb, dtype=np.float32)
     names = tuple(channels) if channels is not None else default_channels(image)
     if image.ndim != 3 or image.shape[2] != len(names):
-        raise WhittedError(f"{path}: an image of shape {image.shape} cannot have the channels "
-                           f"{', '.join(names)}")
+        raise WhittedError(f"{path}: an image of shape {image.shape} cannot have the channels {', '.join(names)}")
     writers = {exr_path: lambda temp: encode_exr(temp, image, metadata, names)}
     if set(RGB) <= set(names):
         colour = image if names[:3] == RGB and len(names) == 3 else image[..., [names.index(c) for c in RGB]]

@@ -15,6 +15,7 @@ from .png import read_png
 
 TEXTURE_SUFFIXES = (".png", ".jpg", ".jpeg", ".exr")
 
+
 def read_texture(path: str | os.PathLike, raw: bool = False) -> np.ndarray:
     """An image file as linear float64 RGB (H, W, 3), the way Mitsuba's `bitmap` reads it:
     8- and 16-bit files (PNG, JPEG) are sRGB-decoded unless ``raw``, grey is broadcast, alpha

@@ -37,41 +37,59 @@ from ..plugin.variant import unpolarised, use_integrator, use_variant
 class Refusal(WhittedError, RuntimeError):
     """What the whitted integrator will not render, and why, in one line (see the module's manual)."""
 
+
 # Mitsuba's class names -> the XML plugin names a user writes (for the messages).
 XML_NAMES = {
-    "SmoothDiffuse": "diffuse", "SmoothDielectric": "dielectric", "ThinDielectric": "thindielectric",
-    "RoughDielectric": "roughdielectric", "SmoothConductor": "conductor",
-    "RoughConductor": "roughconductor", "Hair": "hair", "SmoothPlastic": "plastic",
-    "RoughPlastic": "roughplastic", "BlendBSDF": "blendbsdf", "MaskBSDF": "mask",
-    "TwoSidedBRDF": "twosided", "Principled": "principled", "PrincipledThin": "principledthin",
-    "PolarizedPlastic": "pplastic", "Null": "null", "MeasuredBSDF": "measured",
-    "BumpMap": "bumpmap", "NormalMap": "normalmap",
-    "PointLight": "point", "AreaLight": "area", "ConstantBackgroundEmitter": "constant",
-    "EnvironmentMapEmitter": "envmap", "SpotLight": "spot", "DirectionalEmitter": "directional",
-    "DirectionalArea": "directionalarea", "Projector": "projector",
+    "SmoothDiffuse": "diffuse",
+    "SmoothDielectric": "dielectric",
+    "ThinDielectric": "thindielectric",
+    "RoughDielectric": "roughdielectric",
+    "SmoothConductor": "conductor",
+    "RoughConductor": "roughconductor",
+    "Hair": "hair",
+    "SmoothPlastic": "plastic",
+    "RoughPlastic": "roughplastic",
+    "BlendBSDF": "blendbsdf",
+    "MaskBSDF": "mask",
+    "TwoSidedBRDF": "twosided",
+    "Principled": "principled",
+    "PrincipledThin": "principledthin",
+    "PolarizedPlastic": "pplastic",
+    "Null": "null",
+    "MeasuredBSDF": "measured",
+    "BumpMap": "bumpmap",
+    "NormalMap": "normalmap",
+    "PointLight": "point",
+    "AreaLight": "area",
+    "ConstantBackgroundEmitter": "constant",
+    "EnvironmentMapEmitter": "envmap",
+    "SpotLight": "spot",
+    "DirectionalEmitter": "directional",
+    "DirectionalArea": "directionalarea",
+    "Projector": "projector",
 }
 DELTA_LIGHT = mi.EmitterFlags.DeltaPosition | mi.EmitterFlags.DeltaDirection
 
 
 @dataclass(frozen=True)
 class Effects:
-    lights: int            # emitters in the scene, of every kind
-    delta_lights: int      # point, spot, directional, projector: one shadow ray each, no sampling
-    sampled_lights: int    # area, constant, envmap: sampled, emitter_samples times a hit
-    emitters_hit: bool     # some shape emits: a ray that hits it sees its radiance
-    environment: bool      # an environment emitter: a ray that leaves the scene sees it
-    local: bool            # some surface has a local term (ambient, and light from the emitters)
-    phong: bool            # ... in the brief's Phong form (our BSDFs, in the brief's units)
-    evaluated: bool        # ... through its BSDF's eval() (Mitsuba's; every BSDF in Mitsuba's units)
-    specular: bool         # some surface has a Phong highlight (ks > 0), in the brief's form
-    shadows: bool          # shadow rays are traced (integrator shadows=true, lights, local terms)
-    tinted_shadows: bool   # shadow rays go on through see-through surfaces
-    reflection: bool       # some surface spawns a mirror branch
-    refraction: bool       # some surface refracts (dielectric and what nests one)
-    passthrough: bool      # some surface lets rays pass straight through (passthrough, mask, ...)
-    branches: int          # the most branches one surface spawns (0 to 3)
-    textures: bool         # some parameter varies over the surface (a texture)
-    supersampling: bool    # the sampler takes more than one sample per pixel
+    lights: int  # emitters in the scene, of every kind
+    delta_lights: int  # point, spot, directional, projector: one shadow ray each, no sampling
+    sampled_lights: int  # area, constant, envmap: sampled, emitter_samples times a hit
+    emitters_hit: bool  # some shape emits: a ray that hits it sees its radiance
+    environment: bool  # an environment emitter: a ray that leaves the scene sees it
+    local: bool  # some surface has a local term (ambient, and light from the emitters)
+    phong: bool  # ... in the brief's Phong form (our BSDFs, in the brief's units)
+    evaluated: bool  # ... through its BSDF's eval() (Mitsuba's; every BSDF in Mitsuba's units)
+    specular: bool  # some surface has a Phong highlight (ks > 0), in the brief's form
+    shadows: bool  # shadow rays are traced (integrator shadows=true, lights, local terms)
+    tinted_shadows: bool  # shadow rays go on through see-through surfaces
+    reflection: bool  # some surface spawns a mirror branch
+    refraction: bool  # some surface refracts (dielectric and what nests one)
+    passthrough: bool  # some surface lets rays pass straight through (passthrough, mask, ...)
+    branches: int  # the most branches one surface spawns (0 to 3)
+    textures: bool  # some parameter varies over the surface (a texture)
+    supersampling: bool  # the sampler takes more than one sample per pixel
 
     def present(self) -> list[str]:
         """Names of the effects that are on, in a fixed order (for printing)."""
@@ -95,8 +113,7 @@ def shape_name(shape) -> str:
 
 def _textured(bsdf) -> bool:
     """Some texture under ``bsdf`` varies over the surface (ours, bitmap, checkerboard, ...)."""
-    return any(isinstance(node, mi.Texture) and node.is_spatially_varying()
-               for node in mi.traverse(bsdf).hierarchy)
+    return any(isinstance(node, mi.Texture) and node.is_spatially_varying() for node in mi.traverse(bsdf).hierarchy)
 
 
 def lobe_effects(bsdf) -> set[str]:
@@ -119,10 +136,11 @@ def check_composition(bsdf) -> None:
     for node in mi.traverse(bsdf).hierarchy:  # bsdf itself and everything inside it
         if isinstance(node, mi.BSDF) and node.class_name() in ("BumpMap", "NormalMap") and holds_a_mask(node):
             raise Refusal(
-                f"{element('bsdf', node)} holds a <bsdf type=\"mask\">, whose branches Mitsuba 3.9 "
+                f'{element("bsdf", node)} holds a <bsdf type="mask">, whose branches Mitsuba 3.9 '
                 f"cannot give one lobe at a time through a {XML_NAMES[node.class_name()]}: put the "
-                f"mask outside it (<bsdf type=\"mask\"><bsdf type=\"{XML_NAMES[node.class_name()]}\">"
-                f"...), or render this scene with {use_integrator('path')}")
+                f'mask outside it (<bsdf type="mask"><bsdf type="{XML_NAMES[node.class_name()]}">'
+                f"...), or render this scene with {use_integrator('path')}"
+            )
 
 
 def bsdf_effects(bsdf, units: str = BRIEF) -> set[str]:
@@ -145,20 +163,25 @@ def check_media(scene) -> None:
     """Refuse participating media: Whitted's rays cross empty space."""
     for sensor in scene.sensors():
         if sensor.get_medium() is not None:
-            raise Refusal("the sensor sits in a <medium>: the whitted integrator renders no "
-                          f"participating media; render this scene with {use_integrator('volpath')}")
+            raise Refusal(
+                "the sensor sits in a <medium>: the whitted integrator renders no "
+                f"participating media; render this scene with {use_integrator('volpath')}"
+            )
     for shape in scene.shapes():
         for side, medium in (("interior", shape.interior_medium()), ("exterior", shape.exterior_medium())):
             if medium is not None:
                 raise Refusal(
                     f"{shape_name(shape)} has an {side} <medium>: the whitted integrator renders no "
-                    f"participating media; render this scene with {use_integrator('volpath')}")
+                    f"participating media; render this scene with {use_integrator('volpath')}"
+                )
 
 
 def check_variant() -> None:
     if mi.is_polarized:
-        raise Refusal(f"variant '{mi.variant()}' is polarised: the whitted integrator renders "
-                      f"unpolarised light; use {use_variant(unpolarised(mi.variant()))}")
+        raise Refusal(
+            f"variant '{mi.variant()}' is polarised: the whitted integrator renders "
+            f"unpolarised light; use {use_variant(unpolarised(mi.variant()))}"
+        )
 
 
 def emitter_kind(emitter) -> str:
@@ -166,14 +189,15 @@ def emitter_kind(emitter) -> str:
     refusal for an emitter no Whitted path can reach."""
     flags = emitter.flags()
     if mi.has_flag(flags, DELTA_LIGHT) and mi.has_flag(flags, mi.EmitterFlags.Surface):
-        raise Refusal(f"{element('emitter', emitter)} emits in one direction from a surface, "
-                      f"which no ray of the whitted integrator can meet: render this scene "
-                      f"with {use_integrator('ptracer')}")
+        raise Refusal(
+            f"{element('emitter', emitter)} emits in one direction from a surface, "
+            f"which no ray of the whitted integrator can meet: render this scene "
+            f"with {use_integrator('ptracer')}"
+        )
     return "delta" if mi.has_flag(flags, DELTA_LIGHT) else "sampled"
 
 
-def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted",
-               units: str = BRIEF) -> Effects:
+def effects_of(scene, *, shadows: bool = True, shadow_mode: str = "tinted", units: str = BRIEF) -> Effects:
     """Inspect ``scene`` (a loaded mi.Scene) and return what the whitted integrator must simulate.
 
     ``shadows`` / ``shadow_mode`` / ``units``: the integrator's settings. Raises WhittedError for
@@ -219,9 +243,22 @@ def everything(found: Effects, *, shadows: bool = True, shadow_mode: str = "tint
     kernel would be if it were not specialised to the scene. Only the integrator's own settings
     (shadows off, opaque shadows) still switch sections off, as they change the image; the
     lights are the scene's (a section for a kind of light the scene lacks would loop over none)."""
-    return Effects(lights=found.lights, delta_lights=found.delta_lights,
-                   sampled_lights=found.sampled_lights, emitters_hit=True, environment=True,
-                   local=True, phong=True, evaluated=True, specular=True, shadows=shadows,
-                   tinted_shadows=shadows and shadow_mode == "tinted", reflection=True,
-                   refraction=True, passthrough=True, branches=3, textures=True,
-                   supersampling=found.supersampling)
+    return Effects(
+        lights=found.lights,
+        delta_lights=found.delta_lights,
+        sampled_lights=found.sampled_lights,
+        emitters_hit=True,
+        environment=True,
+        local=True,
+        phong=True,
+        evaluated=True,
+        specular=True,
+        shadows=shadows,
+        tinted_shadows=shadows and shadow_mode == "tinted",
+        reflection=True,
+        refraction=True,
+        passthrough=True,
+        branches=3,
+        textures=True,
+        supersampling=found.supersampling,
+    )

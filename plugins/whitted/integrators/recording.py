@@ -35,18 +35,19 @@ def floats(value) -> list[float]:
 @dataclass
 class RayNode:
     """One ray of the tree: its kind, what it hit, the terms it added, its children."""
-    kind: str                       # camera, reflected, refracted, passthrough, shadow
-    depth: int                      # the depth of the hit it finds (camera rays: 1)
+
+    kind: str  # camera, reflected, refracted, passthrough, shadow
+    depth: int  # the depth of the hit it finds (camera rays: 1)
     origin: list[float]
     direction: list[float]
-    weight: list[float]             # the branch weight of this ray (its parent's throughput ratio)
-    throughput: list[float]         # beta: the product of the weights from the camera
-    hit: dict | None = None         # shape, bsdf, distance, point, normal, entering (None: missed)
-    terms: dict = field(default_factory=dict)   # name -> radiance added here before beta
+    weight: list[float]  # the branch weight of this ray (its parent's throughput ratio)
+    throughput: list[float]  # beta: the product of the weights from the camera
+    hit: dict | None = None  # shape, bsdf, distance, point, normal, entering (None: missed)
+    terms: dict = field(default_factory=dict)  # name -> radiance added here before beta
     lights: list = field(default_factory=list)  # each light's share: a dict (see `RayTree.light`)
-    contribution: list[float] | None = None     # beta times the sum of the terms and the lights
+    contribution: list[float] | None = None  # beta times the sum of the terms and the lights
     children: list = field(default_factory=list)
-    max_depth: int = 0                          # the integrator's: a hit at it spawns no branch
+    max_depth: int = 0  # the integrator's: a hit at it spawns no branch
 
     def total(self) -> list[float]:
         """This node's contribution plus its subtree's."""
@@ -57,10 +58,20 @@ class RayNode:
         return out
 
     def as_dict(self) -> dict:
-        return {"kind": self.kind, "depth": self.depth, "origin": self.origin, "direction": self.direction,
-                "weight": self.weight, "throughput": self.throughput, "hit": self.hit,
-                "terms": self.terms, "lights": self.lights, "contribution": self.contribution,
-                "children": [child.as_dict() for child in self.children], "max_depth": self.max_depth}
+        return {
+            "kind": self.kind,
+            "depth": self.depth,
+            "origin": self.origin,
+            "direction": self.direction,
+            "weight": self.weight,
+            "throughput": self.throughput,
+            "hit": self.hit,
+            "terms": self.terms,
+            "lights": self.lights,
+            "contribution": self.contribution,
+            "children": [child.as_dict() for child in self.children],
+            "max_depth": self.max_depth,
+        }
 
 
 class RayTree:
@@ -72,14 +83,16 @@ class RayTree:
 
     # ---- called by the integrator ----
     def camera(self, ray, channels: int) -> RayNode:
-        node = RayNode("camera", 1, floats(ray.o), floats(ray.d), [1.0] * channels, [1.0] * channels,
-                       max_depth=self.max_depth)
+        node = RayNode(
+            "camera", 1, floats(ray.o), floats(ray.d), [1.0] * channels, [1.0] * channels, max_depth=self.max_depth
+        )
         self.roots.append(node)
         return node
 
     def child(self, parent: RayNode, kind: str, ray, weight, throughput, depth: int) -> RayNode:
-        node = RayNode(kind, int(depth), floats(ray.o), floats(ray.d), floats(weight), floats(throughput),
-                       max_depth=self.max_depth)
+        node = RayNode(
+            kind, int(depth), floats(ray.o), floats(ray.d), floats(weight), floats(throughput), max_depth=self.max_depth
+        )
         parent.children.append(node)
         return node
 
@@ -87,11 +100,17 @@ class RayTree:
         shape = si.shape
         bsdf = shape.bsdf()
         cos_in = float(si.wi.z)  # the incoming direction in the shading frame: > 0 outside
-        node.hit = {"shape": shape.id() or None, "shape_type": type_of(shape),
-                    "bsdf": bsdf.id() or None, "bsdf_type": type_of(bsdf),
-                    "emitter": type_of(shape.emitter()) if shape.emitter() is not None else None,
-                    "distance": float(si.t), "point": floats(si.p), "normal": floats(si.sh_frame.n),
-                    "side": "entering" if cos_in > 0 else "leaving"}
+        node.hit = {
+            "shape": shape.id() or None,
+            "shape_type": type_of(shape),
+            "bsdf": bsdf.id() or None,
+            "bsdf_type": type_of(bsdf),
+            "emitter": type_of(shape.emitter()) if shape.emitter() is not None else None,
+            "distance": float(si.t),
+            "point": floats(si.p),
+            "normal": floats(si.sh_frame.n),
+            "side": "entering" if cos_in > 0 else "leaving",
+        }
 
     def term(self, node: RayNode, name: str, value) -> None:
         """``value`` (before beta) added at ``node`` under ``name`` (several add up)."""
@@ -103,15 +122,23 @@ class RayTree:
     def light(self, node: RayNode, emitter, record: dict, radiance, shadow_ray) -> None:
         """One light's share at ``node``: ``record`` (n.l, the parts of f, E, ...) and the
         ``radiance`` it adds (before beta); ``shadow_ray`` the shadow ray cast (or None)."""
-        entry = {"light": emitter.id() or None, "light_type": type_of(emitter), **record,
-                 "radiance": floats(radiance)}
+        entry = {"light": emitter.id() or None, "light_type": type_of(emitter), **record, "radiance": floats(radiance)}
         node.lights.append(entry)
         self._add(node, floats(radiance))
         if shadow_ray is not None:
-            shadow = RayNode("shadow", node.depth, floats(shadow_ray.o), floats(shadow_ray.d),
-                             entry.get("shadow", [1.0]), node.throughput)
-            shadow.hit = {"light": entry["light"], "light_type": entry["light_type"],
-                          "transmittance": entry.get("shadow")}
+            shadow = RayNode(
+                "shadow",
+                node.depth,
+                floats(shadow_ray.o),
+                floats(shadow_ray.d),
+                entry.get("shadow", [1.0]),
+                node.throughput,
+            )
+            shadow.hit = {
+                "light": entry["light"],
+                "light_type": entry["light_type"],
+                "transmittance": entry.get("shadow"),
+            }
             node.children.append(shadow)
 
     def _add(self, node: RayNode, values: list[float]) -> None:
@@ -119,5 +146,4 @@ class RayTree:
         if len(values) == 1 and len(beta) > 1:
             values = values * len(beta)
         added = [b * v for b, v in zip(beta, values)]
-        node.contribution = added if node.contribution is None else \
-            [a + b for a, b in zip(node.contribution, added)]
+        node.contribution = added if node.contribution is None else [a + b for a, b in zip(node.contribution, added)]

@@ -176,31 +176,38 @@ from dataclasses import dataclass
 import drjit as dr
 import mitsuba as mi
 
-from ..plugin import footprint, params
-from ..bsdfs.response import (BRIEF, MITSUBA, WhittedResponse, dispatch_to_bsdf, local_eval_of, response_of,
-                              shadow_filter_of)
-from .effects import DELTA_LIGHT, effects_of, everything
-from .recording import floats
+from ..bsdfs.response import (
+    BRIEF,
+    MITSUBA,
+    WhittedResponse,
+    dispatch_to_bsdf,
+    local_eval_of,
+    response_of,
+    shadow_filter_of,
+)
 from ..interrupts import moment
 from ..layers import LAYERS
+from ..plugin import footprint, params
 from ..raykinds import RAY_KINDS, RayKind
+from .effects import DELTA_LIGHT, effects_of, everything
+from .recording import floats
 
 MAX_DEPTH = 32  # surface interactions along a branch
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
 MAX_EMITTER_SAMPLES = 1024
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
-SHADOW_EPSILON = 10 * RAY_EPSILON     # a shadow segment stops this fraction short of the light
-OFFSET_FLOOR = 1e-3                   # of the scene's extent, in the spawned-ray offset
+SHADOW_EPSILON = 10 * RAY_EPSILON  # a shadow segment stops this fraction short of the light
+OFFSET_FLOOR = 1e-3  # of the scene's extent, in the spawned-ray offset
 VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
 FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
 
 # The layers of the image split by effect (parameter ``layers``), indices into LAYERS
 EMITTED, AMBIENT, DIRECT, REFLECTION, REFRACTION, PASSTHROUGH_LAYER = range(len(LAYERS))
-LAYER_OF_BRANCH = {RayKind.REFLECTED: REFLECTION, RayKind.REFRACTED: REFRACTION,
-                   RayKind.PASSTHROUGH: PASSTHROUGH_LAYER}
+LAYER_OF_BRANCH = {RayKind.REFLECTED: REFLECTION, RayKind.REFRACTED: REFRACTION, RayKind.PASSTHROUGH: PASSTHROUGH_LAYER}
 
 
 # ---- Masks and counters that read the same in the scalar and the JIT variants -------------------
+
 
 def is_jit() -> bool:
     return dr.is_jit_v(mi.Float)
@@ -223,13 +230,19 @@ def full_width(value, width: int):
         return value
     if isinstance(value, mi.Ray3f):  # (wavelengths: none in the rgb and mono variants)
         wavelengths = full_width(value.wavelengths, width) if mi.is_spectral else value.wavelengths
-        return mi.Ray3f(full_width(value.o, width), full_width(value.d, width),
-                        full_width(value.maxt, width), full_width(value.time, width), wavelengths)
+        return mi.Ray3f(
+            full_width(value.o, width),
+            full_width(value.d, width),
+            full_width(value.maxt, width),
+            full_width(value.time, width),
+            wavelengths,
+        )
     zeros = dr.zeros(type(value), width)
     return value | zeros if type(value) is mi.Bool else value + zeros
 
 
 # ---- Where secondary rays start ------------------------------------------------------------------
+
 
 def offset_origin(si, direction, floor: float):
     """si.p moved off its surface along the geometric normal, to the side ``direction`` takes.
@@ -255,58 +268,62 @@ def spawn_to(si, target, floor: float):
     origin = offset_origin(si, target - si.p, floor)
     to_target = target - origin
     distance = dr.norm(to_target)  # a unit direction: intersection tests lose float32 digits on long ones
-    return mi.Ray3f(origin, to_target / distance, distance * (1.0 - SHADOW_EPSILON), si.time,
-                    si.wavelengths)
+    return mi.Ray3f(origin, to_target / distance, distance * (1.0 - SHADOW_EPSILON), si.time, si.wavelengths)
 
 
 # ---- The loop states -----------------------------------------------------------------------------
 
+
 @dataclass
 class Branch:
     """A child branch: where it goes and what it carries."""
-    ray: mi.Ray3f            # where it goes (origin, direction, time, wavelengths)
+
+    ray: mi.Ray3f  # where it goes (origin, direction, time, wavelengths)
     throughput: mi.Spectrum  # beta: the product of the branch weights from the camera
-    depth: mi.UInt32         # depth of the hit it will find
+    depth: mi.UInt32  # depth of the hit it will find
     cone: footprint.Cone | None = None  # its footprint (only when footprints are measured)
-    layer: mi.UInt32 | None = None      # the kind of its path's first branch (with ``layers``)
-    node: object = None                 # its node of the ray tree (a recorder, scalar variants)
+    layer: mi.UInt32 | None = None  # the kind of its path's first branch (with ``layers``)
+    node: object = None  # its node of the ray tree (a recorder, scalar variants)
 
 
 @dataclass
 class TreeWalk:
     """One lane's walk through its tree of branches, depth first (the main loop's state)."""
-    ray: mi.Ray3f            # the ray being followed
+
+    ray: mi.Ray3f  # the ray being followed
     throughput: mi.Spectrum  # beta of its branch
-    depth: mi.UInt32         # depth of the hit it will find (a camera ray's first hit: 1)
-    radiance: mi.Spectrum    # L gathered so far
-    active: mi.Bool          # the lane still has a branch to follow
-    pending: list            # Branch per stack entry: the children kept for later
-    kept: mi.UInt32          # entries of ``pending`` in use (the stack's height)
-    rays: list               # mi.UInt32 per RayKind: rays cast so far
+    depth: mi.UInt32  # depth of the hit it will find (a camera ray's first hit: 1)
+    radiance: mi.Spectrum  # L gathered so far
+    active: mi.Bool  # the lane still has a branch to follow
+    pending: list  # Branch per stack entry: the children kept for later
+    kept: mi.UInt32  # entries of ``pending`` in use (the stack's height)
+    rays: list  # mi.UInt32 per RayKind: rays cast so far
     cone: footprint.Cone | None = None  # the followed ray's footprint (when measured)
-    rate: mi.Float | None = None        # the largest texture rate its visible hits had
-    layer: mi.UInt32 | None = None      # the followed ray's path's first branch (with ``layers``)
-    layers: list | None = None          # mi.Spectrum per layer the scene has: L split by effect
-    node: object = None                 # the followed ray's node of the ray tree (when recorded)
+    rate: mi.Float | None = None  # the largest texture rate its visible hits had
+    layer: mi.UInt32 | None = None  # the followed ray's path's first branch (with ``layers``)
+    layers: list | None = None  # mi.Spectrum per layer the scene has: L split by effect
+    node: object = None  # the followed ray's node of the ray tree (when recorded)
 
 
 @dataclass
 class LightSum:
     """The local term's sum over lights (the state of the loop over them)."""
-    index: mi.UInt32         # the light (or sample) being added
-    radiance: mi.Spectrum    # sum so far
-    cast: mi.UInt32          # shadow rays cast
+
+    index: mi.UInt32  # the light (or sample) being added
+    radiance: mi.Spectrum  # sum so far
+    cast: mi.UInt32  # shadow rays cast
 
 
 @dataclass
 class ShadowWalk:
     """A tinted shadow ray's walk toward its light through see-through surfaces."""
-    segment: mi.Ray3f           # the part of the way still to test
+
+    segment: mi.Ray3f  # the part of the way still to test
     transmittance: mi.Spectrum  # what the surfaces crossed so far let through
-    active: mi.Bool             # still walking toward the light
-    layers: mi.UInt32           # surfaces crossed
-    cast: mi.UInt32             # shadow rays cast
-    light: mi.Point3f           # where the light is
+    active: mi.Bool  # still walking toward the light
+    layers: mi.UInt32  # surfaces crossed
+    cast: mi.UInt32  # shadow rays cast
+    light: mi.Point3f  # where the light is
 
 
 def keep(walk: TreeWalk, branch: Branch, where) -> None:
@@ -362,8 +379,11 @@ def python_sigint_handler_back() -> None:
 
 def lights_of(scene, kind: str) -> list[int]:
     """Indices into scene.emitters() of the delta lights ("delta") or the sampled ones."""
-    return [index for index, emitter in enumerate(scene.emitters())
-            if mi.has_flag(emitter.flags(), DELTA_LIGHT) == (kind == "delta")]
+    return [
+        index
+        for index, emitter in enumerate(scene.emitters())
+        if mi.has_flag(emitter.flags(), DELTA_LIGHT) == (kind == "delta")
+    ]
 
 
 def define():
@@ -372,19 +392,22 @@ def define():
 
         def __init__(self, props):
             super().__init__(props)
-            self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1,
-                                               maximum=MAX_DEPTH))
+            self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1, maximum=MAX_DEPTH))
             if "max_depth" in props and props.get("max_depth") != self.max_depth:
                 params.fail("whitted", "max_depth", "must be an integer")
             self.units = params.choice(props, "whitted", "units", BRIEF, (BRIEF, MITSUBA))
-            self.emitter_samples = int(params.number(props, "whitted", "emitter_samples", 1,
-                                                     minimum=1, maximum=MAX_EMITTER_SAMPLES))
+            self.emitter_samples = int(
+                params.number(props, "whitted", "emitter_samples", 1, minimum=1, maximum=MAX_EMITTER_SAMPLES)
+            )
             if "emitter_samples" in props and props.get("emitter_samples") != self.emitter_samples:
                 params.fail("whitted", "emitter_samples", "must be an integer")
             self.ambient = params.colour(props, "whitted", "ambient", 0.2 if self.units == BRIEF else 0.0)
             if self.units == MITSUBA and "falloff" in props:
-                params.fail("whitted", "falloff", "belongs to the brief's units; in Mitsuba's a "
-                                                  "point light's light falls off as 1/d^2 (drop it)")
+                params.fail(
+                    "whitted",
+                    "falloff",
+                    "belongs to the brief's units; in Mitsuba's a point light's light falls off as 1/d^2 (drop it)",
+                )
             self.falloff = params.choice(props, "whitted", "falloff", "none", ("none", "inverse_square"))
             self.shadows = params.boolean(props, "whitted", "shadows", True)
             self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
@@ -411,10 +434,16 @@ def define():
             this integrator's settings are not those of the last inspection. Raises the
             `whitted.integrators.effects.Refusal` of what has no meaning in Whitted's model."""
             settings = dict(shadows=self.shadows, shadow_mode=self.shadow_mode)
-            key = (id(scene), tuple(scene.bbox().min), tuple(scene.bbox().max), self.units,
-                   self.specialize, tuple(sorted(settings.items())),
-                   tuple(int(shape.bsdf().flags()) for shape in scene.shapes()),
-                   tuple(emitter.class_name() for emitter in scene.emitters()))
+            key = (
+                id(scene),
+                tuple(scene.bbox().min),
+                tuple(scene.bbox().max),
+                self.units,
+                self.specialize,
+                tuple(sorted(settings.items())),
+                tuple(int(shape.bsdf().flags()) for shape in scene.shapes()),
+                tuple(emitter.class_name() for emitter in scene.emitters()),
+            )
             if key == self._inspected:
                 return self.effects
             self.effects = effects_of(scene, units=self.units, **settings)
@@ -426,8 +455,11 @@ def define():
             self.delta_indices, self.sampled_indices = lights_of(scene, "delta"), lights_of(scene, "sampled")
             table = mi.UInt32 if is_jit() else list
             self.delta_lights, self.sampled_lights = table(self.delta_indices), table(self.sampled_indices)
-            self.light_choice = mi.DiscreteDistribution(
-                [scene.emitters()[i].sampling_weight() for i in self.sampled_indices]) if self.sampled_indices else None
+            self.light_choice = (
+                mi.DiscreteDistribution([scene.emitters()[i].sampling_weight() for i in self.sampled_indices])
+                if self.sampled_indices
+                else None
+            )
             self.warn_of_fixed_wavelengths(scene)
             self._inspected = key
             return self.effects
@@ -459,8 +491,10 @@ def define():
                     f"a spectral render with the {sampler.class_name()}'s jitter off gives every "
                     f"pixel the same {sampler.sample_count()} wavelength samples: its colours come "
                     f"out shifted (CIEDE2000 7.5 at 4 spp on brief.xml); give the sampler "
-                    f"<boolean name=\"jitter\" value=\"true\"/>, or 64 spp or more",
-                    RuntimeWarning, stacklevel=2)
+                    f'<boolean name="jitter" value="true"/>, or 64 spp or more',
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
             # Mitsuba's binding of Integrator.render enters this method a second time, from
@@ -485,18 +519,28 @@ def define():
         def render_backward(self, scene, params, grad_in, sensor=0, seed=0, spp=0):
             raise NotImplementedError(
                 "the whitted integrator is differentiable in forward mode only (dr.forward); "
-                "for reverse mode render with prb")
+                "for reverse mode render with prb"
+            )
 
         def settings(self, **changes) -> dict:
             """This integrator's parameters as a Mitsuba plugin dict, ``changes`` applied:
             ``mi.load_dict(integrator.settings(units="mitsuba"))`` is such an integrator in
             Mitsuba's units (the brief's ``falloff`` is left out there)."""
-            settings = {"type": "whitted", "max_depth": self.max_depth, "units": self.units,
-                        "emitter_samples": self.emitter_samples, "ambient": mi.ScalarColor3f(self.ambient),
-                        "falloff": self.falloff, "shadows": self.shadows, "shadow_mode": self.shadow_mode,
-                        "hide_emitters": self.hide_emitters, "background": mi.ScalarColor3f(self.background),
-                        "min_weight": float(self.min_weight), "specialize": self.specialize,
-                        "layers": self.layers}
+            settings = {
+                "type": "whitted",
+                "max_depth": self.max_depth,
+                "units": self.units,
+                "emitter_samples": self.emitter_samples,
+                "ambient": mi.ScalarColor3f(self.ambient),
+                "falloff": self.falloff,
+                "shadows": self.shadows,
+                "shadow_mode": self.shadow_mode,
+                "hide_emitters": self.hide_emitters,
+                "background": mi.ScalarColor3f(self.background),
+                "min_weight": float(self.min_weight),
+                "specialize": self.specialize,
+                "layers": self.layers,
+            }
             settings.update(changes)
             for colour in ("ambient", "background"):
                 settings[colour] = mi.ScalarColor3f(settings[colour])
@@ -525,12 +569,10 @@ def define():
                 crossing = walk.active & hit.is_valid()
                 through = dispatch_to_bsdf(shadow_filter_of, hit, walk.segment, crossing, self.units)
                 if through is not None:
-                    walk.transmittance = dr.select(crossing, walk.transmittance * through,
-                                                   walk.transmittance)
+                    walk.transmittance = dr.select(crossing, walk.transmittance * through, walk.transmittance)
                 walk.layers += one_if(crossing)
                 # A shadow ray crosses up to MAX_SHADOW_LAYERS surfaces; the next one blocks it.
-                walk.transmittance = dr.select(crossing & (walk.layers > MAX_SHADOW_LAYERS), 0.0,
-                                               walk.transmittance)
+                walk.transmittance = dr.select(crossing & (walk.layers > MAX_SHADOW_LAYERS), 0.0, walk.transmittance)
                 walk.active = crossing & dr.any(walk.transmittance > 0)
                 walk.segment = dr.select(walk.active, spawn_to(hit, walk.light, floor), walk.segment)
                 return (walk,)
@@ -540,14 +582,17 @@ def define():
             segment = spawn_to(si, light, floor)
             blocked = scene.ray_test(segment, active)
             width = dr.width(segment.o)
-            start = ShadowWalk(segment=full_width(segment, width),
-                               transmittance=full_width(mi.Spectrum(1.0), width),
-                               active=full_width(mi.Bool(active) & blocked, width),
-                               layers=full_width(mi.UInt32(0), width),
-                               cast=full_width(mi.UInt32(0), width),
-                               light=full_width(mi.Point3f(light), width))
-            (walk,) = dr.while_loop((start,), lambda walk: walk.active, cross_one_surface,
-                                    labels=("walk",), label="whitted_shadow")
+            start = ShadowWalk(
+                segment=full_width(segment, width),
+                transmittance=full_width(mi.Spectrum(1.0), width),
+                active=full_width(mi.Bool(active) & blocked, width),
+                layers=full_width(mi.UInt32(0), width),
+                cast=full_width(mi.UInt32(0), width),
+                light=full_width(mi.Point3f(light), width),
+            )
+            (walk,) = dr.while_loop(
+                (start,), lambda walk: walk.active, cross_one_surface, labels=("walk",), label="whitted_shadow"
+            )
             # The test was the walk's first segment: each shadow ray is counted once.
             return walk.transmittance, walk.cast + one_if(active & negate(blocked))
 
@@ -613,15 +658,15 @@ def define():
                 if positional_brief:  # the brief's light: its intensity at any distance
                     positional = mi.has_flag(emitter.flags(), mi.EmitterFlags.DeltaPosition)
                     emitted = dr.select(positional, emitted * dr.square(ds.dist), emitted)
-                radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted, False,
-                                                   active & (ds.pdf > 0), emitter)
+                radiance, cast = self.toward_light(
+                    scene, si, ray, response, ds, emitted, False, active & (ds.pdf > 0), emitter
+                )
                 state.radiance += radiance
                 state.cast += cast
                 state.index += 1
                 return state, response
 
-            return self.over_lights(total, response, self.effects.delta_lights, add_one, (),
-                                    "whitted_delta_lights")
+            return self.over_lights(total, response, self.effects.delta_lights, add_one, (), "whitted_delta_lights")
 
         # ---- Sampled lights (area, environment): emitter_samples samples ----
         def from_sampled_lights(self, scene, sampler, si, ray, response, active, total: LightSum):
@@ -637,16 +682,18 @@ def define():
                     weight = share / dr.maximum(chosen, 1e-30)
                 emitter = self.light_at(scene, self.sampled_lights, self.sampled_indices, index)
                 ds, emitted = emitter.sample_direction(si, sample, active)
-                radiance, cast = self.toward_light(scene, si, ray, response, ds, emitted * weight,
-                                                   True, active & (ds.pdf > 0), emitter)
+                radiance, cast = self.toward_light(
+                    scene, si, ray, response, ds, emitted * weight, True, active & (ds.pdf > 0), emitter
+                )
                 state.radiance += radiance
                 state.cast += cast
                 state.index += 1
                 return state, response, sampler
 
             total.index = dr.zeros(mi.UInt32, dr.width(active)) if is_jit() else 0
-            return self.over_lights(total, response, self.emitter_samples, add_one, (sampler,),
-                                    "whitted_sampled_lights")
+            return self.over_lights(
+                total, response, self.emitter_samples, add_one, (sampler,), "whitted_sampled_lights"
+            )
 
         def light_at(self, scene, table, indices: list, index):
             """The emitter whose scene index is ``indices[index]``: the emitter itself where there
@@ -664,9 +711,13 @@ def define():
             loop state."""
             if count == 1:
                 return add_one(total, response, *extra)[0]
-            state = dr.while_loop((total, response, *extra), lambda state, *rest: state.index < count,
-                                  add_one, labels=("state", "response", *("extra",) * len(extra)),
-                                  label=label)
+            state = dr.while_loop(
+                (total, response, *extra),
+                lambda state, *rest: state.index < count,
+                add_one,
+                labels=("state", "response", *("extra",) * len(extra)),
+                label=label,
+            )
             return state[0]
 
         # ---- The local term: ambient + light from every emitter ----
@@ -674,10 +725,16 @@ def define():
             """(ambient term, the local term: ambient + every light's, shadow rays cast) at si."""
             effects = self.effects
             width = dr.width(active) if is_jit() else 1
-            ambient = self._ambient.of(self.ambient, si) * response.albedo if any(self.ambient) else \
-                full_width(mi.Spectrum(0.0), width)  # no ambient (Mitsuba's units): no albedo asked
-            total = LightSum(index=full_width(mi.UInt32(0), width), radiance=mi.Spectrum(ambient),
-                             cast=full_width(mi.UInt32(0), width))  # (a copy: the sum is added to in place)
+            ambient = (
+                self._ambient.of(self.ambient, si) * response.albedo
+                if any(self.ambient)
+                else full_width(mi.Spectrum(0.0), width)
+            )  # no ambient (Mitsuba's units): no albedo asked
+            total = LightSum(
+                index=full_width(mi.UInt32(0), width),
+                radiance=mi.Spectrum(ambient),
+                cast=full_width(mi.UInt32(0), width),
+            )  # (a copy: the sum is added to in place)
             if effects.delta_lights:
                 total = self.from_delta_lights(scene, si, ray, response, active, total)
             if effects.sampled_lights:
@@ -709,10 +766,14 @@ def define():
         def present_layers(self, effects) -> list[int]:
             """The layers (indices into LAYERS) the scene's effects can fill."""
             lights = effects.local and (effects.delta_lights or effects.sampled_lights)
-            present = {EMITTED: effects.emitters_hit or effects.environment or any(self.background),
-                       AMBIENT: effects.local and any(self.ambient), DIRECT: lights,
-                       REFLECTION: effects.reflection, REFRACTION: effects.refraction,
-                       PASSTHROUGH_LAYER: effects.passthrough}
+            present = {
+                EMITTED: effects.emitters_hit or effects.environment or any(self.background),
+                AMBIENT: effects.local and any(self.ambient),
+                DIRECT: lights,
+                REFLECTION: effects.reflection,
+                REFRACTION: effects.refraction,
+                PASSTHROUGH_LAYER: effects.passthrough,
+            }
             return [code for code in range(len(LAYERS)) if present[code]]
 
         def walk(self, scene, sampler, ray, active, with_rate: bool):
@@ -720,9 +781,15 @@ def define():
             tree of their branches walked depth first (see the class's manual); the layers
             (with ``layers``) one Spectrum per `present_layers`."""
             effects = self.effects if self.effects is not None else self.prepare(scene)  # (a direct call)
-            kinds = [kind for kind, present in ((RayKind.PASSTHROUGH, effects.passthrough),
-                                                (RayKind.REFRACTED, effects.refraction),
-                                                (RayKind.REFLECTED, effects.reflection)) if present]
+            kinds = [
+                kind
+                for kind, present in (
+                    (RayKind.PASSTHROUGH, effects.passthrough),
+                    (RayKind.REFRACTED, effects.refraction),
+                    (RayKind.REFLECTED, effects.reflection),
+                )
+                if present
+            ]
             floor = self.offset_floor
             # The footprint rule's measure (`whitted.plugin.footprint`), where textures can alias
             measuring = with_rate and effects.textures
@@ -737,8 +804,7 @@ def define():
 
             def one_hit(walk: TreeWalk, sampler=None):
                 if measuring:  # the shading normal's derivatives give the surface's curvature
-                    si = scene.ray_intersect(walk.ray, mi.RayFlags.All | mi.RayFlags.dNSdUV, False,
-                                             walk.active)
+                    si = scene.ray_intersect(walk.ray, mi.RayFlags.All | mi.RayFlags.dNSdUV, False, walk.active)
                 else:
                     si = scene.ray_intersect(walk.ray, walk.active)
                 hit = walk.active & si.is_valid()
@@ -748,8 +814,12 @@ def define():
                 # ---- Rays that leave the scene ----
                 background = self._background.of(self.background, si)
                 leaves = walk.active & negate(hit)
-                gathered(walk, present, dr.select(leaves, walk.throughput * background, 0.0),
-                         {EMITTED: dr.select(leaves, walk.throughput * background, 0.0)})
+                gathered(
+                    walk,
+                    present,
+                    dr.select(leaves, walk.throughput * background, 0.0),
+                    {EMITTED: dr.select(leaves, walk.throughput * background, 0.0)},
+                )
                 if recorder is not None and leaves and any(self.background):
                     recorder.term(walk.node, "background", background)
 
@@ -778,8 +848,10 @@ def define():
                         recorder.term(walk.node, "ambient", ambient)
                     at_first_hit = {}
                     if walk.layers is not None:
-                        at_first_hit = {AMBIENT: dr.select(shaded, walk.throughput * ambient, 0.0),
-                                        DIRECT: dr.select(shaded, walk.throughput * (local - ambient), 0.0)}
+                        at_first_hit = {
+                            AMBIENT: dr.select(shaded, walk.throughput * ambient, 0.0),
+                            DIRECT: dr.select(shaded, walk.throughput * (local - ambient), 0.0),
+                        }
                     gathered(walk, present, dr.select(shaded, walk.throughput * local, 0.0), at_first_hit)
                     walk.rays[RayKind.SHADOW] += shadow_rays
 
@@ -788,9 +860,13 @@ def define():
                 if measuring:
                     reach, width_here = footprint.on_surface(walk.cone, si)
                     visible = hit & (dr.max(walk.throughput) >= VISIBLE)
-                    walk.rate = dr.maximum(walk.rate, dispatch_to_bsdf(footprint.bsdf_rate, si, walk.ray, visible, reach))
-                    cones = {kind: footprint.bent(width_here, walk.cone.spread, si, kind != RayKind.PASSTHROUGH)
-                             for kind in kinds}
+                    walk.rate = dr.maximum(
+                        walk.rate, dispatch_to_bsdf(footprint.bsdf_rate, si, walk.ray, visible, reach)
+                    )
+                    cones = {
+                        kind: footprint.bent(width_here, walk.cone.spread, si, kind != RayKind.PASSTHROUGH)
+                        for kind in kinds
+                    }
 
                 # ---- Children: straight on, refracted, mirror (followed in that order) ----
                 deeper = hit & (walk.depth < self.max_depth)
@@ -799,16 +875,19 @@ def define():
                     weight, direction = {
                         RayKind.PASSTHROUGH: (response.pass_weight, -si.to_world(si.wi)),
                         RayKind.REFRACTED: (response.refract_weight, response.refract_dir),
-                        RayKind.REFLECTED: (response.reflect_weight, response.reflect_dir)}[kind]
-                    child = Branch(spawn(si, direction, floor), walk.throughput * weight,
-                                   walk.depth + 1, cones.get(kind))
+                        RayKind.REFLECTED: (response.reflect_weight, response.reflect_dir),
+                    }[kind]
+                    child = Branch(
+                        spawn(si, direction, floor), walk.throughput * weight, walk.depth + 1, cones.get(kind)
+                    )
                     if walk.layer is not None:  # the path's first branch: this one at depth 1
                         child.layer = dr.select(walk.depth == 1, LAYER_OF_BRANCH[kind], walk.layer)
                     going = deeper & dr.any(child.throughput > self.min_weight)
                     walk.rays[kind] += one_if(going)
                     if recorder is not None and going:
-                        child.node = recorder.child(walk.node, kind.key, child.ray, weight,
-                                                    child.throughput, child.depth)
+                        child.node = recorder.child(
+                            walk.node, kind.key, child.ray, weight, child.throughput, child.depth
+                        )
                     children.append((child, going))
 
                 # ---- Follow the first child that goes on; keep the others pending ----
@@ -847,30 +926,43 @@ def define():
                 spread = dr.maximum(dr.norm(ray.d_x - ray.d), dr.norm(ray.d_y - ray.d))
                 cone = footprint.Cone(full_width(mi.Float(0.0), width), full_width(spread, width))
             layer = full_width(mi.UInt32(EMITTED), width) if self.layers else None
-            empty = Branch(full_width(dr.zeros(mi.Ray3f), width), full_width(mi.Spectrum(0.0), width),
-                           full_width(mi.UInt32(0), width),
-                           footprint.Cone(cone.width, cone.spread) if measuring else None, layer)
+            empty = Branch(
+                full_width(dr.zeros(mi.Ray3f), width),
+                full_width(mi.Spectrum(0.0), width),
+                full_width(mi.UInt32(0), width),
+                footprint.Cone(cone.width, cone.spread) if measuring else None,
+                layer,
+            )
             rays = [full_width(mi.UInt32(0), width) for _ in RayKind]
             rays[RayKind.CAMERA] = full_width(one_if(mi.Bool(active)), width)
-            start = TreeWalk(ray=full_width(mi.Ray3f(ray), width),
-                             throughput=full_width(mi.Spectrum(1.0), width),
-                             depth=full_width(mi.UInt32(1), width),
-                             radiance=full_width(mi.Spectrum(0.0), width),
-                             active=full_width(mi.Bool(active), width),
-                             pending=[Branch(empty.ray, empty.throughput, empty.depth, empty.cone, empty.layer)
-                                      for _ in range(slots)],
-                             kept=full_width(mi.UInt32(0), width),
-                             rays=rays, cone=cone,
-                             rate=full_width(mi.Float(0.0), width) if measuring else None,
-                             layer=layer, node=None if recorder is None else recorder.camera(
-                                 ray, 1 if mi.is_monochromatic else 3),
-                             layers=[full_width(mi.Spectrum(0.0), width) for _ in present] if self.layers else None)
+            start = TreeWalk(
+                ray=full_width(mi.Ray3f(ray), width),
+                throughput=full_width(mi.Spectrum(1.0), width),
+                depth=full_width(mi.UInt32(1), width),
+                radiance=full_width(mi.Spectrum(0.0), width),
+                active=full_width(mi.Bool(active), width),
+                pending=[
+                    Branch(empty.ray, empty.throughput, empty.depth, empty.cone, empty.layer) for _ in range(slots)
+                ],
+                kept=full_width(mi.UInt32(0), width),
+                rays=rays,
+                cone=cone,
+                rate=full_width(mi.Float(0.0), width) if measuring else None,
+                layer=layer,
+                node=None if recorder is None else recorder.camera(ray, 1 if mi.is_monochromatic else 3),
+                layers=[full_width(mi.Spectrum(0.0), width) for _ in present] if self.layers else None,
+            )
             state = (start, sampler) if uses_sampler else (start,)
             if self.max_depth == 1 or not kinds:  # no branch is ever followed: one hit, no loop
                 walk = one_hit(*state)[0]
             else:
-                result = dr.while_loop(state, lambda walk, *rest: walk.active, one_hit,
-                                       labels=("walk", "sampler")[:len(state)], label="whitted")
+                result = dr.while_loop(
+                    state,
+                    lambda walk, *rest: walk.active,
+                    one_hit,
+                    labels=("walk", "sampler")[: len(state)],
+                    label="whitted",
+                )
                 walk = result[0]
 
             # ---- Ray statistics (per-lane counters summed once) ----
@@ -896,11 +988,13 @@ def define():
             """Nothing to expose: the Whitted parameters are not differentiable scene data."""
 
         def to_string(self):
-            return (f"Whitted[max_depth={self.max_depth}, units={self.units}, "
-                    f"emitter_samples={self.emitter_samples}, ambient={list(self.ambient)}, "
-                    f"falloff={self.falloff}, shadows={self.shadows}, shadow_mode={self.shadow_mode}, "
-                    f"hide_emitters={self.hide_emitters}, background={list(self.background)}, "
-                    f"min_weight={self.min_weight}, layers={self.layers}]")
+            return (
+                f"Whitted[max_depth={self.max_depth}, units={self.units}, "
+                f"emitter_samples={self.emitter_samples}, ambient={list(self.ambient)}, "
+                f"falloff={self.falloff}, shadows={self.shadows}, shadow_mode={self.shadow_mode}, "
+                f"hide_emitters={self.hide_emitters}, background={list(self.background)}, "
+                f"min_weight={self.min_weight}, layers={self.layers}]"
+            )
 
     return Whitted
 
@@ -910,8 +1004,14 @@ def chosen(mask, branch: Branch, other: Branch) -> Branch:
     cone = None if branch.cone is None else dr.select(mask, branch.cone, other.cone)
     layer = None if branch.layer is None else dr.select(mask, branch.layer, other.layer)
     node = branch.node if (branch.node is not None and mask is True) else other.node
-    return Branch(dr.select(mask, branch.ray, other.ray), dr.select(mask, branch.throughput, other.throughput),
-                  dr.select(mask, branch.depth, other.depth), cone, layer, node)
+    return Branch(
+        dr.select(mask, branch.ray, other.ray),
+        dr.select(mask, branch.throughput, other.throughput),
+        dr.select(mask, branch.depth, other.depth),
+        cone,
+        layer,
+        node,
+    )
 
 
 def gathered(walk: TreeWalk, present: list, amount, at_first_hit: dict) -> None:

@@ -38,6 +38,7 @@ GRAZING_COS = 0.05  # below this cosine the footprint counts as 20 times the con
 class Cone:
     """A ray's footprint as it travels: the cone's width (world units) and spread (radians),
     both per pixel of the film being rendered."""
+
     width: mi.Float
     spread: mi.Float
 
@@ -92,12 +93,14 @@ def mapped_textures(bsdf) -> list:
     bitmap inside one of ours is measured by it)."""
     nodes = list(mi.traverse(bsdf).hierarchy)
     inside = {id(node.image) for node in nodes if is_plugin(node, "planar", "spheremap")}
-    return [node for node in nodes if isinstance(node, mi.Texture) and node.is_spatially_varying()
-            and id(node) not in inside]
+    return [
+        node
+        for node in nodes
+        if isinstance(node, mi.Texture) and node.is_spatially_varying() and id(node) not in inside
+    ]
 
 
 def levels_for(rate, depth: int):
     """Corner-splitting levels that bring ``rate`` to at most one cell per ray (0 .. depth)."""
     needed = dr.ceil(dr.log2(dr.maximum(rate, 1.0)))
     return mi.UInt32(dr.minimum(needed, float(depth)))
-

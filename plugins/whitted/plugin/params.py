@@ -35,8 +35,16 @@ def fail(plugin: str, name: str, problem: str):
     raise PluginParameterError(f"{plugin}: parameter '{name}' {problem}")
 
 
-def number(props, plugin: str, name: str, default: float, *, minimum: float | None = None,
-           exclusive: bool = False, maximum: float | None = None) -> float:
+def number(
+    props,
+    plugin: str,
+    name: str,
+    default: float,
+    *,
+    minimum: float | None = None,
+    exclusive: bool = False,
+    maximum: float | None = None,
+) -> float:
     """A finite float parameter, optionally bounded below (exclusive or not) and above."""
     if name not in props:
         return float(default)
@@ -46,8 +54,15 @@ def number(props, plugin: str, name: str, default: float, *, minimum: float | No
     return check_number(plugin, name, value, minimum=minimum, exclusive=exclusive, maximum=maximum)
 
 
-def check_number(plugin: str, name: str, value, *, minimum: float | None = None,
-                 exclusive: bool = False, maximum: float | None = None) -> float:
+def check_number(
+    plugin: str,
+    name: str,
+    value,
+    *,
+    minimum: float | None = None,
+    exclusive: bool = False,
+    maximum: float | None = None,
+) -> float:
     """``value`` (a number, or a width-1 Float) as a Python float, if it is finite and within
     the bounds (the rule of `number`)."""
     value = scalar_of(value)
@@ -83,8 +98,7 @@ def choice(props, plugin: str, name: str, default: str, allowed: tuple[str, ...]
 def axes(props, plugin: str, name: str, default: str) -> tuple[int, int]:
     """Two distinct world axes written as letters, e.g. "xz" -> (0, 2)."""
     value = props.get(name, default) if name in props else default
-    if (not isinstance(value, str) or len(value) != 2 or any(c not in "xyz" for c in value)
-            or value[0] == value[1]):
+    if not isinstance(value, str) or len(value) != 2 or any(c not in "xyz" for c in value) or value[0] == value[1]:
         fail(plugin, name, f"must be two different letters of x, y, z (like 'xz'); got '{value}'")
     return "xyz".index(value[0]), "xyz".index(value[1])
 
@@ -124,8 +138,12 @@ def texture(props, plugin: str, name: str, default, *, unit: bool = False) -> mi
         fail(plugin, name, "must be an rgb value, a float or a texture")
     rgb = colour(props, plugin, name, default, unit=unit)
     if mi.is_spectral and any(float(c) > 1 for c in rgb):
-        fail(plugin, name, f"must lie in [0, 1] in every channel in a spectral variant (the "
-                           f"reflectances Mitsuba upsamples), got {list(rgb)}: brighten the light instead")
+        fail(
+            plugin,
+            name,
+            f"must lie in [0, 1] in every channel in a spectral variant (the "
+            f"reflectances Mitsuba upsamples), got {list(rgb)}: brighten the light instead",
+        )
     return mi.load_dict({"type": "srgb", "color": rgb}, parallel=False)
 
 
@@ -157,8 +175,11 @@ def image(props, plugin: str, wrap_mode: str = "repeat") -> mi.Texture:
     (loaded as a bilinear bitmap with ``wrap_mode``)."""
     has_image, has_file = "image" in props, "filename" in props
     if has_image == has_file:
-        fail(plugin, "image", "is required: give a nested <texture type=\"bitmap\" name=\"image\"> "
-                              "or a <string name=\"filename\">, not both")
+        fail(
+            plugin,
+            "image",
+            'is required: give a nested <texture type="bitmap" name="image"> or a <string name="filename">, not both',
+        )
     if has_image:
         tex = props.get("image")
         if not isinstance(tex, mi.Texture):
@@ -174,8 +195,7 @@ def image(props, plugin: str, wrap_mode: str = "repeat") -> mi.Texture:
         looked = ", ".join(dict.fromkeys(os.path.abspath(str(folder)) for folder in mi.file_resolver()))
         fail(plugin, "filename", f"names a file that does not exist: '{filename}' (looked in {looked})")
     try:
-        return mi.load_dict({"type": "bitmap", "filename": resolved, "wrap_mode": wrap_mode},
-                            parallel=False)
+        return mi.load_dict({"type": "bitmap", "filename": resolved, "wrap_mode": wrap_mode}, parallel=False)
     except RuntimeError as exc:
         reason = str(exc).strip().splitlines()[-1].split("]")[-1].strip()
         fail(plugin, "filename", f"'{filename}' cannot be read as an image ({reason})")
@@ -185,11 +205,15 @@ def reject_unknown(props, plugin: str) -> None:
     """Raise for any parameter the plugin did not read (a typo, or a parameter of another plugin)."""
     unknown = [name for name in props.unqueried() if not name.startswith("_")]
     if unknown:
-        fail(plugin, unknown[0], "is not a parameter of this plugin" + (
-            f" (nor are: {', '.join(unknown[1:])})" if len(unknown) > 1 else ""))
+        fail(
+            plugin,
+            unknown[0],
+            "is not a parameter of this plugin" + (f" (nor are: {', '.join(unknown[1:])})" if len(unknown) > 1 else ""),
+        )
 
 
 # ---- Checking an update (params.update()) as the constructor checks ----------------------------
+
 
 def who(obj, plugin: str) -> str:
     """How a message names a plugin instance: its XML name, and its id where it has one."""
@@ -280,6 +304,7 @@ class Accepted:
 
 # ---- Colours in every variant ---------------------------------------------------------------
 
+
 class Upsampled:
     """An RGB parameter's spectrum in the active variant (see the module's manual).
 
@@ -301,13 +326,13 @@ class Upsampled:
             return
         values = channels(rgb)
         if self.illuminant:
-            self.texture = mi.load_dict({"type": "d65", "color": values}, parallel=False) if any(
-                v > 0 for v in values) else None  # (d65 refuses black)
+            self.texture = (
+                mi.load_dict({"type": "d65", "color": values}, parallel=False) if any(v > 0 for v in values) else None
+            )  # (d65 refuses black)
             self.scale = 1.0
             return
         self.scale = max(1.0, *values)
-        self.texture = mi.load_dict({"type": "srgb", "color": [v / self.scale for v in values]},
-                                    parallel=False)
+        self.texture = mi.load_dict({"type": "srgb", "color": [v / self.scale for v in values]}, parallel=False)
 
     def of(self, rgb, si):
         """The spectrum of ``rgb`` (the parameter this was made from) at si's wavelengths."""

@@ -78,17 +78,25 @@ def llvm_fix() -> str:
     scalar = f"or use {use_variant('scalar_rgb')} (slow)"
     system = "install libLLVM 17-19 (Debian/Ubuntu: apt-get install libllvm19) and set DRJIT_LIBLLVM_PATH to it"
     if path is not None and libllvm.how == "too late":
-        return (f"mitsuba (or drjit) was imported before whitted, too late for whitted to point Dr.Jit at "
-                f"the libLLVM 19 installed with it: import whitted first, or set DRJIT_LIBLLVM_PATH={path} "
-                f"before Python starts; {scalar}")
+        return (
+            f"mitsuba (or drjit) was imported before whitted, too late for whitted to point Dr.Jit at "
+            f"the libLLVM 19 installed with it: import whitted first, or set DRJIT_LIBLLVM_PATH={path} "
+            f"before Python starts; {scalar}"
+        )
     if path is not None and libllvm.how == "user":
-        return (f"unset DRJIT_LIBLLVM_PATH (whitted then uses the libLLVM 19 installed with it, {path}) "
-                f"or set it to a libLLVM 17-19; {scalar}")
+        return (
+            f"unset DRJIT_LIBLLVM_PATH (whitted then uses the libLLVM 19 installed with it, {path}) "
+            f"or set it to a libLLVM 17-19; {scalar}"
+        )
     if path is not None:  # the packaged one, and it did not serve
-        return (f"the libLLVM installed with whitted ({path}) did not serve: reinstall it (pip install "
-                f"--force-reinstall {libllvm.WHEEL}==19.1.7), or {system}; {scalar}")
-    return (f"on x86-64 Linux, pip install {libllvm.WHEEL}==19.1.7 (libLLVM 19, no root needed; "
-            f"scripts/install.sh does); elsewhere {system} where Dr.Jit does not find it; {scalar}")
+        return (
+            f"the libLLVM installed with whitted ({path}) did not serve: reinstall it (pip install "
+            f"--force-reinstall {libllvm.WHEEL}==19.1.7), or {system}; {scalar}"
+        )
+    return (
+        f"on x86-64 Linux, pip install {libllvm.WHEEL}==19.1.7 (libLLVM 19, no root needed; "
+        f"scripts/install.sh does); elsewhere {system} where Dr.Jit does not find it; {scalar}"
+    )
 
 
 def not_loaded() -> str:
@@ -124,8 +132,10 @@ def llvm_problem() -> str | None:
         return f"{not_loaded()}; {llvm_fix()}"
     if version[0] < MIN_LLVM_MAJOR:
         found = ".".join(str(v) for v in version)
-        return (f"LLVM {found} is too old for Mitsuba's llvm variants (they need LLVM {MIN_LLVM_MAJOR} "
-                f"or newer and would abort); {llvm_fix()}")
+        return (
+            f"LLVM {found} is too old for Mitsuba's llvm variants (they need LLVM {MIN_LLVM_MAJOR} "
+            f"or newer and would abort); {llvm_fix()}"
+        )
     return None
 
 
@@ -146,10 +156,15 @@ def check(variant: str) -> None:
     if variant not in mi.variants():
         raise WhittedError(f"unknown Mitsuba variant '{variant}' (available: {', '.join(mi.variants())})")
     if "polarized" in variant:
-        raise WhittedError(f"variant '{variant}' is polarised: whitted's plugins carry unpolarised "
-                           f"light; use {use_variant(unpolarised(variant))}")
-    problem = llvm_problem() if variant.startswith("llvm_") else (
-        cuda_problem(variant) if variant.startswith("cuda_") else None)
+        raise WhittedError(
+            f"variant '{variant}' is polarised: whitted's plugins carry unpolarised "
+            f"light; use {use_variant(unpolarised(variant))}"
+        )
+    problem = (
+        llvm_problem()
+        if variant.startswith("llvm_")
+        else (cuda_problem(variant) if variant.startswith("cuda_") else None)
+    )
     if problem:
         raise WhittedError(f"variant '{variant}' cannot run: {problem}")
 

@@ -8,13 +8,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
 
+class Texture(Protocol):
+    """A texture of `whitted.reference.textures`: its (k, 3) colours at k hits."""
+
+    def eval(self, hit) -> np.ndarray: ...
+
+
 @dataclass(eq=False)
 class Phong:  # also `diffuse`: kd = reflectance, ks = 0, reflectivity = 0
-    kd: object  # texture
+    kd: Texture
     ks: np.ndarray
     exponent: float
     reflectivity: np.ndarray
@@ -37,7 +44,7 @@ class Dielectric:
 
 @dataclass(eq=False)
 class Passthrough:
-    transmittance: object  # texture
+    transmittance: Texture
     nested: Phong
 
 

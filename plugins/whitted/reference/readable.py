@@ -42,13 +42,26 @@ class Vec(tuple):
     def __new__(cls, x, y, z):
         return tuple.__new__(cls, (x, y, z))
 
-    def __add__(a, b): return Vec(a[0] + b[0], a[1] + b[1], a[2] + b[2])
-    def __sub__(a, b): return Vec(a[0] - b[0], a[1] - b[1], a[2] - b[2])
-    def __neg__(a): return Vec(-a[0], -a[1], -a[2])
-    def __truediv__(a, s): return Vec(a[0] / s, a[1] / s, a[2] / s)
-    def dot(a, b): return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-    def length(a): return math.sqrt(a.dot(a))
-    def normalized(a): return a / a.length()
+    def __add__(a, b):
+        return Vec(a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+    def __sub__(a, b):
+        return Vec(a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+    def __neg__(a):
+        return Vec(-a[0], -a[1], -a[2])
+
+    def __truediv__(a, s):
+        return Vec(a[0] / s, a[1] / s, a[2] / s)
+
+    def dot(a, b):
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+    def length(a):
+        return math.sqrt(a.dot(a))
+
+    def normalized(a):
+        return a / a.length()
 
     def __mul__(a, b):
         if isinstance(b, tuple):
@@ -78,15 +91,18 @@ def offset(p):  # a spawned ray starts EPS * max(1, |p|) along itself, clear of 
 
 # ---- The camera --------------------------------------------------------------------------------
 
+
 def render(scene, overrides=None):
     """The image (H, W, 3) float64 linear RGB, row 0 on top, of a `Scene`, a scene file or a
     shipped scene's name ("stages/04_shadows"; its <default>s replaced by `overrides`). n x n rays a pixel at the centres of its n x n sub-cells:
     spp 4 is the brief's 2 x 2, at 1/4 and 3/4 of the pixel (its "cell width / 2" means / 4)."""
     scene = scene if isinstance(scene, Scene) else read_scene(scene, overrides)
     if scene.integrator.min_weight > 0:
-        raise WhittedError(f"{scene.path}: <integrator type=\"whitted\">: min_weight "
-                           f"{scene.integrator.min_weight:g} is not modelled by the readable tracer "
-                           "(its trace carries no branch weight); use whitted.reference")
+        raise WhittedError(
+            f'{scene.path}: <integrator type="whitted">: min_weight '
+            f"{scene.integrator.min_weight:g} is not modelled by the readable tracer "
+            "(its trace carries no branch weight); use whitted.reference"
+        )
     camera, n = scene.camera, scene.camera.spp_side
     image = np.zeros((camera.height, camera.width, 3))
     for row in range(camera.height):
@@ -114,6 +130,7 @@ def camera_ray(camera, fx, fy):
 
 
 # ---- The recursion -----------------------------------------------------------------------------
+
 
 def trace(scene, origin, direction, depth=1, t_max=math.inf):
     """The colour seen along a ray: L = L_local + sum over child rays of weight * L(child).
@@ -159,6 +176,7 @@ def shade(scene, bsdf, hit):
 
 # ---- The local term ----------------------------------------------------------------------------
 
+
 def local_phong(scene, bsdf, hit):
     """ambient kd + sum over the lights of S E (kd max(0, n.l) + ks max(0, r.v)^exponent)."""
     kd, it = texture_colour(bsdf.kd, hit), scene.integrator
@@ -174,7 +192,7 @@ def local_phong(scene, bsdf, hit):
         cos = hit.normal.dot(l)
         if cos <= 0:
             continue  # the light is behind the surface: no diffuse, no highlight
-        e = vec(light.intensity) / (distance ** 2 if it.falloff == "inverse_square" else 1.0)
+        e = vec(light.intensity) / (distance**2 if it.falloff == "inverse_square" else 1.0)
         r = reflect(-l, hit.normal)  # = 2 (n.l) n - l
         specular = max(0.0, r.dot(-hit.direction)) ** bsdf.exponent
         s = shadow(scene, hit.point, l, distance) if it.shadows else WHITE
@@ -223,6 +241,7 @@ def texture_colour(texture, hit):
 
 # ---- Optics ------------------------------------------------------------------------------------
 
+
 def reflect(d, n):
     """The mirror direction: r = d - 2 (d.n) n."""
     return d - n * (2 * d.dot(n))
@@ -252,6 +271,7 @@ def fresnel(cos_i, eta):
 
 
 # ---- Geometry ----------------------------------------------------------------------------------
+
 
 def nearest_hit(scene, origin, direction, t_max=math.inf):
     """The first surface along the ray: (t, shape), or (t_max, None) if nothing is nearer."""

@@ -15,29 +15,46 @@ import copy
 import dataclasses
 import math
 import re
-from pathlib import Path
+import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from ..scene import file as scenefile
-from ..scene.shipped import resolve
 from ..errors import WhittedError
 from ..images.textures import read_texture
-from .model import (Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene,
-                    Shape)
+from ..scene import file as scenefile
+from ..scene.shipped import resolve
+from .model import Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene, Shape
 from .textures import Bitmap, Checker3d, Constant, Planar, Spheremap
 
 IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
-    "vacuum": 1.0, "helium": 1.000036, "hydrogen": 1.000132, "air": 1.000277,
-    "carbon dioxide": 1.00045, "water": 1.333, "acetone": 1.36, "ethanol": 1.361,
-    "carbon tetrachloride": 1.461, "glycerol": 1.4729, "benzene": 1.501, "silicone oil": 1.52045,
-    "bromine": 1.661, "water ice": 1.31, "fused quartz": 1.458, "pyrex": 1.470,
-    "acrylic glass": 1.49, "polypropylene": 1.49, "bk7": 1.5046, "sodium chloride": 1.544,
-    "amber": 1.55, "pet": 1.575, "diamond": 2.419,
+    "vacuum": 1.0,
+    "helium": 1.000036,
+    "hydrogen": 1.000132,
+    "air": 1.000277,
+    "carbon dioxide": 1.00045,
+    "water": 1.333,
+    "acetone": 1.36,
+    "ethanol": 1.361,
+    "carbon tetrachloride": 1.461,
+    "glycerol": 1.4729,
+    "benzene": 1.501,
+    "silicone oil": 1.52045,
+    "bromine": 1.661,
+    "water ice": 1.31,
+    "fused quartz": 1.458,
+    "pyrex": 1.470,
+    "acrylic glass": 1.49,
+    "polypropylene": 1.49,
+    "bk7": 1.5046,
+    "sodium chloride": 1.544,
+    "amber": 1.55,
+    "pet": 1.575,
+    "diamond": 2.419,
 }
 AXES = {"x": 0, "y": 1, "z": 2}
 
 # ---- Transforms --------------------------------------------------------------------------------
+
 
 def translate(v):
     m = np.eye(4)
@@ -97,14 +114,17 @@ def numbers(text: str) -> list[float]:
 class Params:
     """The children of one plugin element, taken by name; `done()` rejects whatever was not taken."""
 
-    def __init__(self, reader: "Reader", elem):
-        self.reader, self.elem, self.values, self.objects, self.taken = reader, elem, {}, [], set()
+    def __init__(self, reader: Reader, elem):
+        self.reader, self.elem, self.objects = reader, elem, []
+        self.values: dict[str, ET.Element] = {}  # the value elements by name
+        self.taken: set[str | int] = set()  # names of values, indices of objects, read so far
         for child in elem:
             if child.tag in VALUE_TAGS:
                 name = child.get("name")
                 if not name or name in self.values:
-                    reader.fail(child, "needs a unique 'name' attribute" if not name
-                                else f"parameter '{name}' is given twice")
+                    reader.fail(
+                        child, "needs a unique 'name' attribute" if not name else f"parameter '{name}' is given twice"
+                    )
                 self.values[name] = child
             elif child.tag in OBJECT_TAGS:
                 self.objects.append((child.get("name", ""), child))
@@ -241,7 +261,7 @@ class Reader:
                 return np.array(v)
             return np.array([float(elem.get(k, missing)) for k in keys])
         except ValueError:
-            self.fail(elem, "expected three numbers (value=\"a, b, c\" or x, y, z attributes)")
+            self.fail(elem, 'expected three numbers (value="a, b, c" or x, y, z attributes)')
 
     def transform(self, elem):
         m = np.eye(4)
@@ -318,9 +338,13 @@ class Reader:
                     self.fail(elem, "needs points 'min' and 'max' with min.x != max.x, min.y != max.y")
                 tex = Planar(a, b, (lo[0], lo[1]), (hi[0], hi[1]), image)
         elif kind == "checker3d":
-            tex = Checker3d(params.rgb("color0", 0.0), params.rgb("color1", (0.8, 0.0, 0.8)), *self.axes(params, "yz"),
-                            params.float("scale", 1.0, positive=True),
-                            params.string("rounding", "trunc", ("trunc", "floor")))
+            tex = Checker3d(
+                params.rgb("color0", 0.0),
+                params.rgb("color1", (0.8, 0.0, 0.8)),
+                *self.axes(params, "yz"),
+                params.float("scale", 1.0, positive=True),
+                params.string("rounding", "trunc", ("trunc", "floor")),
+            )
         else:
             self.fail(elem, "unsupported texture type (bitmap, planar, checker3d, spheremap)")
         params.done()
@@ -359,9 +383,12 @@ class Reader:
             return self.cache[elem]
         params, kind = Params(self, elem), elem.get("type")
         if kind == "phong":
-            bsdf = Phong(params.texture("diffuse_reflectance", 0.5), params.rgb("specular_reflectance", 1.0),
-                         params.float("exponent", 50.0, positive=True),
-                         params.rgb("reflectivity", 0.0, unit=True))
+            bsdf = Phong(
+                params.texture("diffuse_reflectance", 0.5),
+                params.rgb("specular_reflectance", 1.0),
+                params.float("exponent", 50.0, positive=True),
+                params.rgb("reflectivity", 0.0, unit=True),
+            )
         elif kind == "diffuse":
             bsdf = Phong(params.texture("reflectance", 0.5), np.zeros(3), 1.0, np.zeros(3), one_sided=True)
         elif kind == "conductor":
@@ -370,14 +397,17 @@ class Reader:
             bsdf = Conductor(params.rgb("specular_reflectance", 1.0))
         elif kind in ("dielectric", "thindielectric"):
             eta = self.ior(params, "int_ior", 1.5046) / self.ior(params, "ext_ior", 1.000277)
-            bsdf = Dielectric(eta, params.rgb("specular_reflectance", 1.0),
-                              params.rgb("specular_transmittance", 1.0), kind == "thindielectric")
+            bsdf = Dielectric(
+                eta,
+                params.rgb("specular_reflectance", 1.0),
+                params.rgb("specular_transmittance", 1.0),
+                kind == "thindielectric",
+            )
         elif kind == "passthrough":
             inner = params.nested("bsdf")
             if len(inner) > 1 or any(i.get("type") not in ("phong", "diffuse") for i in inner):
                 self.fail(elem, "takes at most one nested bsdf, of type phong or diffuse")
-            nested = self.bsdf(inner[0]) if inner else Phong(Constant(np.ones(3)), np.ones(3), 50.0,
-                                                               np.zeros(3))
+            nested = self.bsdf(inner[0]) if inner else Phong(Constant(np.ones(3)), np.ones(3), 50.0, np.zeros(3))
             bsdf = Passthrough(params.texture("transmittance", 0.5, unit=True), nested)
         elif kind == "twosided":  # the nested BSDF, on both sides alike
             inner = params.nested("bsdf")
@@ -387,8 +417,10 @@ class Reader:
             if hasattr(bsdf, "one_sided"):
                 bsdf = dataclasses.replace(bsdf, one_sided=False)
         else:
-            self.fail(elem, "unsupported bsdf type (phong, passthrough, diffuse, conductor, "
-                            "dielectric, thindielectric, twosided)")
+            self.fail(
+                elem,
+                "unsupported bsdf type (phong, passthrough, diffuse, conductor, dielectric, thindielectric, twosided)",
+            )
         params.done()
         self.cache[elem] = bsdf
         return bsdf
@@ -406,8 +438,11 @@ class Reader:
         params, kind = Params(self, elem), elem.get("type")
         to_world = params.transform("to_world")
         if kind == "sphere":
-            to_world = to_world @ translate(params.point("center", np.zeros(3))) @ scale(
-                params.float("radius", 1.0, positive=True))
+            to_world = (
+                to_world
+                @ translate(params.point("center", np.zeros(3)))
+                @ scale(params.float("radius", 1.0, positive=True))
+            )
             m = to_world[:3, :3]
             r2 = float(m[:, 0] @ m[:, 0])
             if not np.allclose(m.T @ m, r2 * np.eye(3), rtol=0, atol=1e-9 * r2):
@@ -421,13 +456,15 @@ class Reader:
         if len(bsdfs) > 1:
             self.fail(elem, "has more than one bsdf")
         if params.nested("emitter"):
-            self.fail(elem, "area emitters are not supported (use <emitter type=\"point\">)")
-        bsdf = self.bsdf(bsdfs[0]) if bsdfs else Phong(Constant(np.full(3, 0.5)), np.zeros(3), 1.0,
-                                                         np.zeros(3))
+            self.fail(elem, 'area emitters are not supported (use <emitter type="point">)')
+        bsdf = self.bsdf(bsdfs[0]) if bsdfs else Phong(Constant(np.full(3, 0.5)), np.zeros(3), 1.0, np.zeros(3))
         params.done()
         if kind == "cube" and uses_shape_uv(bsdf):
-            self.fail(elem, "a bitmap used directly needs the shape's uv: the reference has it for "
-                            "rectangle and sphere only (use planar)")
+            self.fail(
+                elem,
+                "a bitmap used directly needs the shape's uv: the reference has it for "
+                "rectangle and sphere only (use planar)",
+            )
         return Shape(kind, to_world, flip, bsdf, describe(elem))
 
     def emitter(self, elem):
@@ -436,7 +473,11 @@ class Reader:
             self.fail(elem, "unsupported emitter type (only point)")
         if "position" in params.values and "to_world" in params.values:
             self.fail(elem, "give either 'position' or 'to_world', not both")
-        position = params.transform("to_world")[:3, 3] if "to_world" in params.values else params.point("position", np.zeros(3))
+        position = (
+            params.transform("to_world")[:3, 3]
+            if "to_world" in params.values
+            else params.point("position", np.zeros(3))
+        )
         light = PointLight(position, params.rgb("intensity", 1.0))
         params.done()
         return light
@@ -446,20 +487,24 @@ class Reader:
         if elem.get("type") != "whitted":
             self.fail(elem, "the reference only renders integrator type 'whitted'")
         it = Integrator(
-            max_depth=params.integer("max_depth", 6, minimum=1, maximum=32), ambient=params.rgb("ambient", 0.2),
+            max_depth=params.integer("max_depth", 6, minimum=1, maximum=32),
+            ambient=params.rgb("ambient", 0.2),
             falloff=params.string("falloff", "none", ("none", "inverse_square")),
             units=params.string("units", "brief", ("brief", "mitsuba")),
             shadows=params.boolean("shadows", True),
             shadow_mode=params.string("shadow_mode", "tinted", ("tinted", "opaque")),
-            background=params.rgb("background", 0.0), min_weight=params.float("min_weight", 0.0))
+            background=params.rgb("background", 0.0),
+            min_weight=params.float("min_weight", 0.0),
+        )
         params.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
         params.integer("emitter_samples", 1, minimum=1)  # for sampled lights, which the reference refuses
         params.boolean("hide_emitters", False)  # point lights are never seen: the same image either way
         if it.min_weight < 0:
             self.fail(elem, "parameter 'min_weight' must be >= 0")
         if it.units != "brief":
-            self.fail(elem, "the reference renders the brief's units only: render units 'mitsuba' "
-                            "with the mitsuba engine")
+            self.fail(
+                elem, "the reference renders the brief's units only: render units 'mitsuba' with the mitsuba engine"
+            )
         params.done()
         return it
 
@@ -488,7 +533,7 @@ class Reader:
             self.fail(elem, "to_world must be rigid (no scale or shear), as Mitsuba requires")
         films, samplers = params.nested("film"), params.nested("sampler")
         if len(films) != 1 or len(samplers) != 1:
-            self.fail(elem, "needs one <film type=\"hdrfilm\"> and one <sampler type=\"stratified\">")
+            self.fail(elem, 'needs one <film type="hdrfilm"> and one <sampler type="stratified">')
         width, height = self.film(films[0])
         n = self.sampler(samplers[0])
         params.done()
@@ -501,7 +546,7 @@ class Reader:
         if fov_axis == "y":  # convert to the horizontal half-width of the image plane at z = 1
             half *= aspect
         elif fov_axis == "diagonal":
-            half /= math.sqrt(1 + 1 / aspect ** 2)
+            half /= math.sqrt(1 + 1 / aspect**2)
         return Camera(to_world, math.degrees(2 * math.atan(half)), near, far, width, height, n)
 
     def film(self, elem):
@@ -512,15 +557,18 @@ class Reader:
         params.string("pixel_format", "rgb", ("rgb", "rgba"))
         filters = params.nested("rfilter")
         if len(filters) != 1 or filters[0].get("type") != "box" or len(filters[0]):
-            self.fail(elem, "needs <rfilter type=\"box\"/>: the reference cannot match other filters")
+            self.fail(elem, 'needs <rfilter type="box"/>: the reference cannot match other filters')
         params.done()
         return size
 
     def sampler(self, elem):
         params = Params(self, elem)
         if elem.get("type") != "stratified" or params.boolean("jitter", True):
-            self.fail(elem, "the reference needs a deterministic sampler: "
-                            "<sampler type=\"stratified\"> with <boolean name=\"jitter\" value=\"false\"/>")
+            self.fail(
+                elem,
+                "the reference needs a deterministic sampler: "
+                '<sampler type="stratified"> with <boolean name="jitter" value="false"/>',
+            )
         count = params.integer("sample_count", 4, minimum=1)
         params.integer("seed", 0)  # only permutes the sample order, which equal weights ignore
         params.done()
@@ -531,7 +579,7 @@ class Reader:
         scene_file = self.scene_file
         root = copy.deepcopy(scene_file.root)  # (substituted in place below: the file's own stays as read)
         if not root.get("version").startswith("3."):
-            self.fail(root, "the root must be <scene version=\"3.x.y\"> (Mitsuba 3 format)")
+            self.fail(root, 'the root must be <scene version="3.x.y"> (Mitsuba 3 format)')
         self.substitute(root, scene_file.values(self.overrides))
         children = [c for c in root if c.tag != "default"]
         self.ids = {c.get("id"): c for c in children if c.tag in ("bsdf", "texture") and c.get("id")}
@@ -547,13 +595,14 @@ class Reader:
             elif c.tag not in ("integrator", "sensor", "shape", "emitter", "path"):
                 self.fail(c, "unsupported top-level element")
         if len(integrators) != 1 or len(sensors) != 1:
-            self.fail(root, "needs exactly one <integrator type=\"whitted\"> and one <sensor>")
+            self.fail(root, 'needs exactly one <integrator type="whitted"> and one <sensor>')
         return Scene(self.path, integrators[0], sensors[0], shapes, lights)
 
     def substitute(self, root, values: dict[str, str]):
         """Replace $name in every attribute value by its <default> (or override)."""
         for elem in root.iter():
             if elem.tag != "default":
+
                 def missing(name, elem=elem):
                     self.fail(elem, f"'${name}' has no <default>")
 

@@ -23,6 +23,7 @@ class Constant:
 @dataclass
 class Bitmap:
     """An image looked up as Mitsuba's `bitmap` does: uv (0, 0) is the top-left corner of the file."""
+
     image: np.ndarray  # (H, W, 3) linear, row 0 = top row of the file
     filter_type: str = "bilinear"
     wrap_mode: str = "repeat"
@@ -48,8 +49,7 @@ class Bitmap:
         xa, xb = self._wrap(x0, w), self._wrap(x0 + 1, w)
         ya, yb = self._wrap(y0, h), self._wrap(y0 + 1, h)
         img = self.image
-        return ((1 - fy) * ((1 - fx) * img[ya, xa] + fx * img[ya, xb])
-                + fy * ((1 - fx) * img[yb, xa] + fx * img[yb, xb]))
+        return (1 - fy) * ((1 - fx) * img[ya, xa] + fx * img[ya, xb]) + fy * ((1 - fx) * img[yb, xa] + fx * img[yb, xb])
 
     def eval(self, hit):  # at the shape's own uv (rectangle or sphere only)
         return self.lookup(hit.uv[:, 0], hit.uv[:, 1])
@@ -58,6 +58,7 @@ class Bitmap:
 @dataclass
 class Planar:
     """World-space projection: s, t from two coordinates; the image at uv = (s, 1 - t)."""
+
     a: int
     b: int
     lo: tuple[float, float]
@@ -73,6 +74,7 @@ class Planar:
 @dataclass
 class Checker3d:
     """Cells of size `scale` in two world axes; the parity of the summed cell indices picks the colour."""
+
     color0: np.ndarray
     color1: np.ndarray
     a: int
@@ -90,6 +92,7 @@ class Checker3d:
 @dataclass
 class Spheremap:
     """The image indexed by the outward shading normal: s, t = asin(n.x)/pi + 1/2, asin(n.y)/pi + 1/2."""
+
     image: Bitmap
 
     def eval(self, hit):

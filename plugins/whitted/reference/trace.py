@@ -15,6 +15,7 @@ import numpy as np
 
 from ..raykinds import RAY_KINDS
 from .model import Conductor, Dielectric, Passthrough, Phong, Scene
+
 BATCH = 1 << 18  # rays per batch: bounds memory at a few hundred MB
 MAX_SHADOW_LAYERS = 16  # a tinted shadow ray passes through at most this many surfaces
 # Spawned rays start a little way along their own direction, so they do not hit the surface they
@@ -53,15 +54,16 @@ class Hit:
 
 # ---- Geometry ----------------------------------------------------------------------------------
 
+
 def intersect_shape(shape, o, d):
     """Ray parameter t of the nearest hit with t > 0 (inf where none)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         if shape.kind == "sphere":  # |o + t d - c|^2 = r^2 with |d| = 1, in a cancellation-free form
             f = o - shape.center
             b = dot(f, d)
-            disc = shape.radius ** 2 - np.sum((f - b[:, None] * d) ** 2, axis=1)
+            disc = shape.radius**2 - np.sum((f - b[:, None] * d) ** 2, axis=1)
             q = -b - np.copysign(np.sqrt(disc), b)
-            t0, t1 = (np.sum(f * f, axis=1) - shape.radius ** 2) / q, q
+            t0, t1 = (np.sum(f * f, axis=1) - shape.radius**2) / q, q
             near, far = np.minimum(t0, t1), np.maximum(t0, t1)
             t = np.where(near > 0, near, far)
             return np.where((disc >= 0) & (t > 0), t, np.inf)
@@ -126,15 +128,16 @@ def hit_at(scene, o, d, t, which):
 
 # ---- Optics ------------------------------------------------------------------------------------
 
+
 def fresnel(cos_i, eta):
     """Unpolarised dielectric reflectance for relative index eta = n_t / n_i; also cos_t (0 at TIR)."""
-    sin2_t = (1 - cos_i ** 2) / eta ** 2
+    sin2_t = (1 - cos_i**2) / eta**2
     tir = sin2_t >= 1
     cos_t = np.sqrt(np.maximum(0.0, 1 - sin2_t))
     with np.errstate(divide="ignore", invalid="ignore"):  # 0 / 0 only at grazing TIR, replaced below
         rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
         rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
-    reflectance = np.where(tir, 1.0, (rs ** 2 + rp ** 2) / 2)
+    reflectance = np.where(tir, 1.0, (rs**2 + rp**2) / 2)
     # Index-matched (eta = 1): no interface, F = 0 exactly; the rounding of cos_t would leave
     # F ~ 1e-33 > 0 and a mirror branch traced for nothing.
     return np.where(eta == 1, 0.0, reflectance), cos_t
@@ -225,8 +228,7 @@ class Tracer:
         if isinstance(bsdf, Passthrough):
             t = bsdf.transmittance.eval(hit)
             local, children = self.shade(bsdf.nested, hit)
-            return (1 - t) * local, [(kind, dirs, (1 - t) * w) for kind, dirs, w in children] + [
-                ("passthrough", d, t)]
+            return (1 - t) * local, [(kind, dirs, (1 - t) * w) for kind, dirs, w in children] + [("passthrough", d, t)]
         cos_i = -dot(d, n)
         if bsdf.thin:  # a thin sheet: the same Fresnel from either side; light goes straight on
             f, _ = fresnel(cos_i, bsdf.eta)
@@ -237,8 +239,10 @@ class Tracer:
             reflect, cos_t = fresnel(cos_i, eta)
             refract_dir = d / eta[:, None] + (cos_i / eta - cos_t)[:, None] * n  # Snell (0 weight at TIR)
             transmit = 1 - reflect
-        return np.zeros((k, 3)), [("reflected", mirror(d, n), reflect[:, None] * bsdf.specular_reflectance),
-                                  ("refracted", refract_dir, transmit[:, None] * bsdf.specular_transmittance)]
+        return np.zeros((k, 3)), [
+            ("reflected", mirror(d, n), reflect[:, None] * bsdf.specular_reflectance),
+            ("refracted", refract_dir, transmit[:, None] * bsdf.specular_transmittance),
+        ]
 
     # -- the wavefront --
     def camera_batch(self, start, stop):
@@ -250,8 +254,7 @@ class Tracer:
         fy = (pixel // cam.width + (sub // n + 0.5) / n) / cam.height
         # Mitsuba's perspective: film x = 0 (left) is camera +x, film y = 0 (top) is camera +y
         half = math.tan(math.radians(cam.fov_x) / 2)
-        local = np.stack([(1 - 2 * fx) * half, (1 - 2 * fy) * half * cam.height / cam.width,
-                          np.ones_like(fx)], axis=1)
+        local = np.stack([(1 - 2 * fx) * half, (1 - 2 * fy) * half * cam.height / cam.width, np.ones_like(fx)], axis=1)
         local = normalize(local)
         d = normalize(affine(cam.to_world, local, 0.0))
         near, far = cam.near_clip / local[:, 2], cam.far_clip / local[:, 2]
@@ -281,8 +284,9 @@ class Tracer:
                 go = np.any(weight[rows] * w > self.integrator.min_weight, axis=1)
                 self.rays[kind] += int(go.sum())
                 p = sub.p[go]
-                children.append((p + offset(p)[:, None] * dirs[go], normalize(dirs[go]),
-                                 weight[rows[go]] * w[go], pixel[rows[go]]))
+                children.append(
+                    (p + offset(p)[:, None] * dirs[go], normalize(dirs[go]), weight[rows[go]] * w[go], pixel[rows[go]])
+                )
         if not children:
             return None
         o, d, w, px = (np.concatenate(x) for x in zip(*children))
@@ -291,7 +295,7 @@ class Tracer:
     def render(self):
         cam = self.scene.camera
         image = np.zeros((cam.width * cam.height, 3))
-        total = cam.width * cam.height * cam.spp_side ** 2
+        total = cam.width * cam.height * cam.spp_side**2
         for start in range(0, total, BATCH):
             pending = [self.camera_batch(start, min(total, start + BATCH))]
             while pending:
@@ -304,4 +308,4 @@ class Tracer:
                     child = self.step(image, o[cut], d[cut], w[cut], px[cut], depth, t_cut)
                     if child is not None:
                         pending.append(child)
-        return image.reshape(cam.height, cam.width, 3) / cam.spp_side ** 2
+        return image.reshape(cam.height, cam.width, 3) / cam.spp_side**2

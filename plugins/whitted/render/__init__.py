@@ -36,22 +36,26 @@ def start(variant: str | None = None, threads: int | None = None) -> str:
         if threads < 1:
             raise WhittedError(f"-t {threads}: must be at least 1 thread")
         if threads > MAX_THREADS:
-            raise WhittedError(f"-t {threads}: at most {MAX_THREADS} threads (this machine has "
-                               f"{cores} cores; more threads than cores render no faster)")
+            raise WhittedError(
+                f"-t {threads}: at most {MAX_THREADS} threads (this machine has "
+                f"{cores} cores; more threads than cores render no faster)"
+            )
     with held_interrupts():
+        import whitted
+
         import drjit as dr
         import mitsuba as mi
-
-        import whitted
 
         if threads is not None:
             try:
                 dr.set_thread_count(threads)
             except RuntimeError as exc:
                 dr.set_thread_count(os.cpu_count() or 1)
-                raise WhittedError(f"-t {threads}: cannot start {threads} threads "
-                                   f"({str(exc).strip()}); this machine has {os.cpu_count()} "
-                                   f"cores") from None
+                raise WhittedError(
+                    f"-t {threads}: cannot start {threads} threads "
+                    f"({str(exc).strip()}); this machine has {os.cpu_count()} "
+                    f"cores"
+                ) from None
         chosen = whitted.register(variant)
         mi.set_log_level(mi.LogLevel.Error)
     return chosen
@@ -68,12 +72,25 @@ def render(options: RenderOptions, progress=None):
     return render_mitsuba(options, progress)
 
 
-def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
-                aa: int | None = None, max_depth: int | None = None, variant: str | None = None,
-                engine: str = "mitsuba", extra: dict | None = None, adaptive: float | None = None,
-                recurse: float | None = None, integrator: str | None = None, progress=None,
-                corners: int | None = None, footprints: bool = False,
-                physical_light: bool = False, layers: bool = False):
+def render_file(
+    scene_path,
+    *,
+    size: str | None = None,
+    spp: int | None = None,
+    aa: int | None = None,
+    max_depth: int | None = None,
+    variant: str | None = None,
+    engine: str = "mitsuba",
+    extra: dict | None = None,
+    adaptive: float | None = None,
+    recurse: float | None = None,
+    integrator: str | None = None,
+    progress=None,
+    corners: int | None = None,
+    footprints: bool = False,
+    physical_light: bool = False,
+    layers: bool = False,
+):
     """Render ``scene_path`` (a scene file, or the name of a shipped scene: 'brief',
     'stages/04_shadows') with the given options; returns (image (H, W, C), RenderStats).
 
@@ -84,10 +101,23 @@ def render_file(scene_path, *, size: str | None = None, spp: int | None = None,
     "reference" the numpy tracer; ``layers`` the image split by effect too (its channels
     ``stats.channels``: R, G, B, then emitted.R, ...). ``progress``: called with a line after loading, after each
     strip of a large film and after rendering (or None)."""
-    options = read_options(scene_path, size=size, spp=spp, aa=aa, max_depth=max_depth, extra=extra,
-                           adaptive=adaptive, recurse=recurse, corners=corners, footprints=footprints,
-                           engine=engine, variant=variant, integrator=integrator,
-                           physical_light=physical_light, layers=layers)
+    options = read_options(
+        scene_path,
+        size=size,
+        spp=spp,
+        aa=aa,
+        max_depth=max_depth,
+        extra=extra,
+        adaptive=adaptive,
+        recurse=recurse,
+        corners=corners,
+        footprints=footprints,
+        engine=engine,
+        variant=variant,
+        integrator=integrator,
+        physical_light=physical_light,
+        layers=layers,
+    )
     if engine == "mitsuba":
         start(variant)
     return render(options, progress)

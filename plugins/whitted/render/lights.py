@@ -72,21 +72,28 @@ def light_scale(scene, scene_path, integrator, ours: bool, asked: bool) -> float
     brief = own is not None and is_plugin(own, "whitted") and own.units == "brief"
     mitsuba_units = not ours or getattr(integrator, "units", "brief") == "mitsuba"
     points = [e for e in scene.emitters() if e.class_name() == "PointLight"]
-    colour = ours or plugin_name(integrator) != "aov" or any(
-        str(name).endswith(".R") for name in integrator.aov_names())  # an aov of AOVs only has none
+    colour = (
+        ours or plugin_name(integrator) != "aov" or any(str(name).endswith(".R") for name in integrator.aov_names())
+    )  # an aov of AOVs only has none
     if not (brief and mitsuba_units and points and colour):
         if asked:
-            raise WhittedError(f"{scene_path}: --physical-light scales point lights of the brief's "
-                               f"units (a scene whose integrator is whitted with units \"brief\") for "
-                               f"an integrator in Mitsuba's units: this render has none to scale")
+            raise WhittedError(
+                f"{scene_path}: --physical-light scales point lights of the brief's "
+                f'units (a scene whose integrator is whitted with units "brief") for '
+                f"an integrator in Mitsuba's units: this render has none to scale"
+            )
         return None
     name = "whitted:units=mitsuba" if ours else plugin_name(integrator)
     if not asked:
         falls = "falls off" if own.falloff == "none" else "is divided by pi"
-        warnings.warn(f"{scene_path}: the scene's point light is in the brief's units (its "
-                      f"intensity at any distance), and under {name} it {falls} as Mitsuba's "
-                      f"does: the image will be darker than the brief's; --physical-light scales "
-                      f"it by pi d0^2 for this render", RuntimeWarning, stacklevel=3)
+        warnings.warn(
+            f"{scene_path}: the scene's point light is in the brief's units (its "
+            f"intensity at any distance), and under {name} it {falls} as Mitsuba's "
+            f"does: the image will be darker than the brief's; --physical-light scales "
+            f"it by pi d0^2 for this render",
+            RuntimeWarning,
+            stacklevel=3,
+        )
         return None
     if own.falloff != "none":  # the brief's I / d^2 is Mitsuba's, but for the pi of its radiance
         return math.pi

@@ -37,8 +37,7 @@ def mitsuba_message(error: Exception) -> str:
     return f"{first} {details}".strip() if details else first
 
 
-def load_into_mitsuba(scene: SceneFile, overrides: dict[str, object] | None = None, *,
-                      inspect: bool = True):
+def load_into_mitsuba(scene: SceneFile, overrides: dict[str, object] | None = None, *, inspect: bool = True):
     """The mi.Scene of the parsed file ``scene`` (its values checked with ``overrides``: see
     `whitted.render.options.read_options`), loaded by Mitsuba (variant set, plugins registered).
 
@@ -65,13 +64,17 @@ def load_into_mitsuba(scene: SceneFile, overrides: dict[str, object] | None = No
         raise WhittedError(message if str(path) in message else f"{path}: {message}") from None
     integrator = mitsuba_scene.integrator()
     if integrator is None:
-        raise WhittedError(f"{path}: the scene has no <integrator>: add <integrator type=\"whitted\"/>")
+        raise WhittedError(f'{path}: the scene has no <integrator>: add <integrator type="whitted"/>')
     if inspect and is_plugin(integrator, "whitted"):
         try:
             effects = integrator.inspect(mitsuba_scene)
         except WhittedError as exc:
             raise WhittedError(f"{path}: {exc}") from None
         if effects.lights == 0:
-            warnings.warn(f"{path}: the scene has no light: only the ambient term (ambient x kd) and "
-                          f"what mirrors and glass show of it are rendered", RuntimeWarning, stacklevel=2)
+            warnings.warn(
+                f"{path}: the scene has no light: only the ambient term (ambient x kd) and "
+                f"what mirrors and glass show of it are rendered",
+                RuntimeWarning,
+                stacklevel=2,
+            )
     return mitsuba_scene

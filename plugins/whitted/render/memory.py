@@ -8,8 +8,8 @@ from ..errors import WhittedError
 from .strips import STRIP_RAYS
 
 MAX_SAMPLES = 1 << 31  # camera rays of one render: Dr.Jit indexes arrays with 32-bit integers
-RAY_BYTES = 100        # bytes one camera ray of a strip holds at most while it is traced (measured ~40)
-IMAGE_BYTES = 24       # bytes a pixel holds: float32 RGB, the PNG's 8 bits, and the EXR encoder's
+RAY_BYTES = 100  # bytes one camera ray of a strip holds at most while it is traced (measured ~40)
+IMAGE_BYTES = 24  # bytes a pixel holds: float32 RGB, the PNG's 8 bits, and the EXR encoder's
 BASE_BYTES = 600 << 20  # Python, Mitsuba, Dr.Jit and the scene, before the first render
 
 
@@ -42,8 +42,8 @@ def check_memory(scene_path, width: int, height: int, spp: int) -> None:
     """Refuse, before rendering, a render that cannot fit in the machine's memory."""
     needed, available = memory_needed(width, height, spp), available_memory()
     if available is not None and needed > available:
-        raise WhittedError(f"{scene_path}: {width}x{height} pixels at {spp} spp needs about "
-                           f"{needed / 2**30:.1f} GB of memory, and {available / 2**30:.1f} GB are "
-                           f"available: render it smaller, or with fewer samples")
-
-
+        raise WhittedError(
+            f"{scene_path}: {width}x{height} pixels at {spp} spp needs about "
+            f"{needed / 2**30:.1f} GB of memory, and {available / 2**30:.1f} GB are "
+            f"available: render it smaller, or with fewer samples"
+        )

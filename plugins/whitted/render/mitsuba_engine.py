@@ -41,8 +41,9 @@ def render_mitsuba(options: RenderOptions, progress=None):
     start = time.perf_counter()
     moment("load")
     swapped = load_integrator(options.integrator) if options.integrator is not None else None
-    scene = load_into_mitsuba(options.scene, options.overrides,
-                              inspect=swapped is None or is_plugin(swapped, "whitted"))
+    scene = load_into_mitsuba(
+        options.scene, options.overrides, inspect=swapped is None or is_plugin(swapped, "whitted")
+    )
     integrator = swapped if swapped is not None else scene.integrator()
     ours = is_plugin(integrator, "whitted")
     if swapped is not None and ours:
@@ -52,25 +53,29 @@ def render_mitsuba(options: RenderOptions, progress=None):
             raise WhittedError(f"{path}: {exc}") from None
     if options.layers:  # the same integrator, asked for its layers too
         if not ours:
-            raise WhittedError(f"{path}: --layers splits the whitted integrator's image, not "
-                               f"{integrator.class_name()}'s")
+            raise WhittedError(
+                f"{path}: --layers splits the whitted integrator's image, not {integrator.class_name()}'s"
+            )
         integrator = mi.load_dict(integrator.settings(layers=True))
         integrator.inspect(scene)
     load_s = time.perf_counter() - start
     if options.adaptive is not None and not ours:
-        raise WhittedError(f"{path}: --adaptive needs the whitted integrator, not "
-                           f"{integrator.class_name()} (use --spp or --aa with it)")
+        raise WhittedError(
+            f"{path}: --adaptive needs the whitted integrator, not "
+            f"{integrator.class_name()} (use --spp or --aa with it)"
+        )
 
     # ---- What it will cost, checked before it starts ----
     sensor = scene.sensors()[0]
     width, height = (int(v) for v in sensor.film().crop_size())
     if width * height > MAX_PIXELS:
-        raise WhittedError(f"{path}: {width}x{height} pixels is more than the {MAX_PIXELS} "
-                           f"this renderer allows")
+        raise WhittedError(f"{path}: {width}x{height} pixels is more than the {MAX_PIXELS} this renderer allows")
     spp = options.spp or int(sensor.sampler().sample_count())
     if width * height * spp > MAX_SAMPLES:
-        raise WhittedError(f"{path}: {width}x{height} pixels x {spp} spp = {width * height * spp} "
-                           f"camera rays is more than the {MAX_SAMPLES} one render allows")
+        raise WhittedError(
+            f"{path}: {width}x{height} pixels x {spp} spp = {width * height * spp} "
+            f"camera rays is more than the {MAX_SAMPLES} one render allows"
+        )
     check_sampler(scene, options)
     check_memory(path, width, height, spp)
     scale = light_scale(scene, path, integrator, ours, options.physical_light) if swapped is not None else None
@@ -99,14 +104,27 @@ def render_mitsuba(options: RenderOptions, progress=None):
     if options.strategy != "uniform":
         spp = sampled.n * sampled.n
     rays = sampled.rays if ours else {"camera": width * height * spp}
-    stats = RenderStats(width=width, height=height, spp=spp, engine=mi.variant(), load_s=load_s,
-                        compile_s=compile_seconds(history.kernels), render_s=render_s, rays=rays,
-                        integrator="whitted" if ours else plugin_name(integrator),
-                        described=str(integrator), refined_pixels=sampled.refined_pixels,
-                        threshold=options.adaptive, recurse=options.recurse,
-                        split_subcells=sampled.split_subcells, corners=options.corners,
-                        split_cells=sampled.split_cells, for_texture=sampled.for_texture,
-                        channels=tuple(sampled.channels), light_scale=scale)
+    stats = RenderStats(
+        width=width,
+        height=height,
+        spp=spp,
+        engine=mi.variant(),
+        load_s=load_s,
+        compile_s=compile_seconds(history.kernels),
+        render_s=render_s,
+        rays=rays,
+        integrator="whitted" if ours else plugin_name(integrator),
+        described=str(integrator),
+        refined_pixels=sampled.refined_pixels,
+        threshold=options.adaptive,
+        recurse=options.recurse,
+        split_subcells=sampled.split_subcells,
+        corners=options.corners,
+        split_cells=sampled.split_cells,
+        for_texture=sampled.for_texture,
+        channels=tuple(sampled.channels),
+        light_scale=scale,
+    )
     return sampled.image, stats
 
 
@@ -128,9 +146,13 @@ def check_sampler(scene, options: RenderOptions) -> None:
     sampler = scene.sensors()[0].sampler()
     kind = sampler.class_name()
     if options.aa is not None and options.adaptive is None and kind != "StratifiedSampler":
-        warnings.warn(f"--aa {options.aa} with the scene's {kind}: {options.aa ** 2} samples per "
-                      f"pixel where it puts them, not at the {options.aa}x{options.aa} sub-cell "
-                      f"centres (use <sampler type=\"stratified\"> with <boolean name=\"jitter\" "
-                      f"value=\"false\"/>)", RuntimeWarning, stacklevel=3)
+        warnings.warn(
+            f"--aa {options.aa} with the scene's {kind}: {options.aa**2} samples per "
+            f"pixel where it puts them, not at the {options.aa}x{options.aa} sub-cell "
+            f'centres (use <sampler type="stratified"> with <boolean name="jitter" '
+            f'value="false"/>)',
+            RuntimeWarning,
+            stacklevel=3,
+        )
     if kind == "StratifiedSampler":
         warn_rounding(options)

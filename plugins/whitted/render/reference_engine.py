@@ -22,7 +22,7 @@ def render_reference(options: RenderOptions, progress=None):
         scene.camera.spp_side = math.isqrt(options.spp - 1) + 1
     warn_rounding(options)
     camera = scene.camera
-    warn_large(path, camera.width, camera.height, camera.spp_side ** 2)
+    warn_large(path, camera.width, camera.height, camera.spp_side**2)
     load_s = time.perf_counter() - start
     if progress:
         progress(f"loaded {path.name} ({load_s:.2f} s)")
@@ -30,8 +30,15 @@ def render_reference(options: RenderOptions, progress=None):
     result = reference.render_scene(scene)
     if progress:
         progress(f"rendered {path.name} ({result.seconds:.2f} s)")
-    stats = RenderStats(width=camera.width, height=camera.height, spp=camera.spp_side ** 2,
-                        engine="reference", load_s=load_s, compile_s=0.0,
-                        render_s=result.seconds, rays=dict(result.rays),
-                        described=f"reference {scene.integrator}")
+    stats = RenderStats(
+        width=camera.width,
+        height=camera.height,
+        spp=camera.spp_side**2,
+        engine="reference",
+        load_s=load_s,
+        compile_s=0.0,
+        render_s=result.seconds,
+        rays=dict(result.rays),
+        described=f"reference {scene.integrator}",
+    )
     return result.image, stats

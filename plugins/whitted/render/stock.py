@@ -62,10 +62,17 @@ def load_integrator(spec: str):
     return integrator
 
 
-STOCK_NAMES = {"PathIntegrator": "path", "DirectIntegrator": "direct", "VolumetricPathIntegrator":
-               "volpath", "AOVIntegrator": "aov", "PRBIntegrator": "prb", "PRBVolpathIntegrator":
-               "prbvolpath", "MomentIntegrator": "moment", "DepthIntegrator": "depth",
-               "ParticleTracerIntegrator": "ptracer"}
+STOCK_NAMES = {
+    "PathIntegrator": "path",
+    "DirectIntegrator": "direct",
+    "VolumetricPathIntegrator": "volpath",
+    "AOVIntegrator": "aov",
+    "PRBIntegrator": "prb",
+    "PRBVolpathIntegrator": "prbvolpath",
+    "MomentIntegrator": "moment",
+    "DepthIntegrator": "depth",
+    "ParticleTracerIntegrator": "ptracer",
+}
 
 
 def plugin_name(integrator) -> str:
@@ -89,7 +96,7 @@ def channel_names(integrator, count: int, alpha: bool = False) -> tuple[str, ...
     nested, own, k = [], [], 0
     while k < len(aovs):
         prefix = aovs[k].rsplit(".", 1)[0]
-        if aovs[k:k + 4] == [f"{prefix}.{c}" for c in "RGBA"]:
+        if aovs[k : k + 4] == [f"{prefix}.{c}" for c in "RGBA"]:
             nested.append(prefix)
             k += 4
         else:

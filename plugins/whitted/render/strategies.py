@@ -39,8 +39,16 @@ def refined_side(scene, options: RenderOptions) -> int:
 
 def adaptive(scene, integrator, options: RenderOptions, ours: bool, spp: int, progress=None) -> Sampled:
     width, height = whole_film(scene, options)
-    return render_adaptive(scene, options.adaptive, refined_side(scene, options), width, height,
-                           options.recurse, integrator, options.footprints)
+    return render_adaptive(
+        scene,
+        options.adaptive,
+        refined_side(scene, options),
+        width,
+        height,
+        options.recurse,
+        integrator,
+        options.footprints,
+    )
 
 
 def corners(scene, integrator, options: RenderOptions, ours: bool, spp: int, progress=None) -> Sampled:
@@ -55,8 +63,10 @@ def whole_film(scene, options: RenderOptions) -> tuple[int, int]:
     if tuple(int(v) for v in film.size()) != tuple(int(v) for v in film.crop_size()):
         raise WhittedError(f"{options.path}: --adaptive renders whole films, and this one has a crop window")
     if not mi.is_rgb:
-        raise WhittedError(f"{options.path}: --adaptive renders in the rgb variants only (its camera "
-                           f"rays develop their own RGB), not {mi.variant()}: use --spp or --aa there")
+        raise WhittedError(
+            f"{options.path}: --adaptive renders in the rgb variants only (its camera "
+            f"rays develop their own RGB), not {mi.variant()}: use --spp or --aa there"
+        )
     return tuple(int(v) for v in film.size())
 
 

@@ -54,7 +54,7 @@ def render_in_strips(scene, integrator, spp: int, spp_asked: int, ours: bool, pr
             strip = np.array(mi.render(scene, integrator=integrator, spp=spp_asked), dtype=np.float32)
             if image is None:
                 image = np.zeros((height, width, strip.shape[2]), dtype=np.float32)
-            image[top:top + rows] = strip
+            image[top : top + rows] = strip
             del strip
             if ours:
                 for kind, count in integrator.ray_counts().items():
@@ -87,9 +87,14 @@ def at_sub_cell_centres(sensor, spp: int) -> bool:
     side = math.isqrt(spp)
     # The stratified sampler exposes its jitter only in its description ("jitter = 0"); where
     # that text ever changes, this answers False and the strips are crop windows: slower, right.
-    return (side * side == spp and sampler.class_name() == "StratifiedSampler"
-            and "jitter = 0" in str(sampler) and film.rfilter().class_name() == "BoxFilter"
-            and tuple(film.crop_offset()) == (0, 0) and tuple(film.crop_size()) == tuple(film.size()))
+    return (
+        side * side == spp
+        and sampler.class_name() == "StratifiedSampler"
+        and "jitter = 0" in str(sampler)
+        and film.rfilter().class_name() == "BoxFilter"
+        and tuple(film.crop_offset()) == (0, 0)
+        and tuple(film.crop_size()) == tuple(film.size())
+    )
 
 
 def strips_of_camera_rays(scene, integrator, spp: int, rows: int, strips: int, progress=None) -> Sampled:
@@ -100,13 +105,12 @@ def strips_of_camera_rays(scene, integrator, spp: int, rows: int, strips: int, p
     rays = camera_rays_for(scene, integrator)
     image = np.empty((height, width, 3), dtype=np.float32)
     for k, top in enumerate(range(0, height, rows)):
-        ys, xs = np.mgrid[top:min(height, top + rows), 0:width]
-        image[top:top + rows] = render_pixels(rays, xs.ravel(), ys.ravel(), side,
-                                              seed=top * width * spp).reshape(-1, width, 3)
+        ys, xs = np.mgrid[top : min(height, top + rows), 0:width]
+        image[top : top + rows] = render_pixels(rays, xs.ravel(), ys.ravel(), side, seed=top * width * spp).reshape(
+            -1, width, 3
+        )
         if integrator.should_stop():
             break
         if progress:
             progress(f"strip {k + 1} of {strips}", count=False)
     return Sampled(image, side, rays=integrator.ray_counts())
-
-

@@ -64,8 +64,7 @@ def split_cells(cells: np.ndarray, threshold: float) -> np.ndarray:
     return differs_from_a_neighbour(seen(cells), threshold)
 
 
-def render_split_cells(rays: CameraRays, xs, ys, cells: np.ndarray, split: np.ndarray, *,
-                       seed: int = 0) -> np.ndarray:
+def render_split_cells(rays: CameraRays, xs, ys, cells: np.ndarray, split: np.ndarray, *, seed: int = 0) -> np.ndarray:
     """``cells`` (K, n, n, 3) with each split sub-cell replaced by the mean of 2 x 2 rays at the
     centres of its quarters (which are sub-cell centres of a 2n x 2n grid)."""
     k, row, col = np.nonzero(split)
@@ -78,9 +77,17 @@ def render_split_cells(rays: CameraRays, xs, ys, cells: np.ndarray, split: np.nd
 
 # ---- Adaptive supersampling ----
 
-def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
-                    recurse: float | None = None, integrator=None,
-                    footprints: bool = False) -> Sampled:
+
+def render_adaptive(
+    scene,
+    threshold: float,
+    n: int,
+    width: int,
+    height: int,
+    recurse: float | None = None,
+    integrator=None,
+    footprints: bool = False,
+) -> Sampled:
     """One ray per pixel, then n x n where `refine_mask` says (see the module's manual).
 
     ``recurse``: once more inside refined pixels: a sub-cell whose ray differs from a
@@ -123,5 +130,11 @@ def render_adaptive(scene, threshold: float, n: int, width: int, height: int,
             split_count = int(split.sum())
             cells = render_split_cells(rays, rx, ry, cells, split, seed=seed * (1 + n * n))
             image[ry, rx] = cells.mean(axis=(1, 2), dtype=np.float64)
-    return Sampled(image.astype(np.float32), n, rays=rays.integrator.ray_counts(), refined_pixels=refined,
-                   split_subcells=split_count, for_texture=for_texture)
+    return Sampled(
+        image.astype(np.float32),
+        n,
+        rays=rays.integrator.ray_counts(),
+        refined_pixels=refined,
+        split_subcells=split_count,
+        for_texture=for_texture,
+    )

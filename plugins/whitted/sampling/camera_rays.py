@@ -59,21 +59,35 @@ class CameraRays:
         """Rays cast by kind since the integrator's counts were ``before`` (its ``ray_counts()``)."""
         return {kind: count - before.get(kind, 0) for kind, count in self.integrator.ray_counts().items()}
 
-    def trace(self, xs, ys, kx, ky, m: int, g: int = 1, *, centre: float = 0.5, mean: bool = True,
-              footprints: bool = False, seed: int = 0):
+    def trace(
+        self,
+        xs,
+        ys,
+        kx,
+        ky,
+        m: int,
+        g: int = 1,
+        *,
+        centre: float = 0.5,
+        mean: bool = True,
+        footprints: bool = False,
+        seed: int = 0,
+    ):
         """The radiance of the units' rays: each unit's mean (K, 3) float64 with ``mean``, else
         every ray's (K, g, g, 3) float32 [unit, b, a]. ``footprints``: also every ray's texture
         rate (`whitted.plugin.footprint`), (K, g, g): (radiance, rates)."""
         if footprints and not self.jit:
             raise WhittedError("the footprint rule runs on the device: use an llvm or cuda variant")
         count = max(np.size(v) for v in (xs, ys, kx, ky))
-        units = [np.ascontiguousarray(v, dtype=np.uint32) if np.ndim(v) else np.full(count, v, np.uint32)
-                 for v in (xs, ys, kx, ky)]
+        units = [
+            np.ascontiguousarray(v, dtype=np.uint32) if np.ndim(v) else np.full(count, v, np.uint32)
+            for v in (xs, ys, kx, ky)
+        ]
         per_unit = g * g
         step = max(1, CHUNK // per_unit)
         values, rates = [], []
         for start in range(0, count, step):
-            chunk = [v[start:start + step] for v in units]
+            chunk = [v[start : start + step] for v in units]
             trace = self._trace_jit if self.jit else self._trace_scalar
             linear, rate = trace(*chunk, m, g, centre, seed + start * per_unit, mean, footprints)
             values.append(linear)
@@ -163,9 +177,9 @@ class CameraRays:
         values = np.zeros(fx.shape + (3,))
         for index in np.ndindex(fx.shape):
             self.sampler.seed(seed + index[0] * g * g + index[1])
-            ray, weight = self.sensor.sample_ray(self.sensor.shutter_open(), 0.0,
-                                                 mi.Point2f(float(fx[index]), float(fy[index])),
-                                                 mi.Point2f(0.5))
+            ray, weight = self.sensor.sample_ray(
+                self.sensor.shutter_open(), 0.0, mi.Point2f(float(fx[index]), float(fy[index])), mi.Point2f(0.5)
+            )
             radiance, _, _ = self.integrator.sample(self.scene, self.sampler, ray, None, True)
             values[index] = np.array(mi.Color3f(radiance) * mi.Color3f(weight))
         if not mean or g == 1:
@@ -173,8 +187,9 @@ class CameraRays:
         return values.mean(axis=1), None
 
 
-def render_pixels(rays: CameraRays, xs: np.ndarray, ys: np.ndarray, n: int, *, seed: int = 0,
-                  samples: bool = False) -> np.ndarray:
+def render_pixels(
+    rays: CameraRays, xs: np.ndarray, ys: np.ndarray, n: int, *, seed: int = 0, samples: bool = False
+) -> np.ndarray:
     """Mean radiance of n x n rays at the sub-cell centres of each pixel (xs[k], ys[k]): (K, 3).
 
     ``samples``: return every ray's radiance instead, (K, n, n, 3) indexed [pixel, row, column].
@@ -192,13 +207,14 @@ def render_uniform(scene, n: int, width: int, height: int, integrator=None) -> S
     return Sampled(values.reshape(height, width, 3).astype(np.float32), n, rays=rays.integrator.ray_counts())
 
 
-def camera_rays_for(scene, integrator=None, width: int | None = None,
-                    height: int | None = None) -> CameraRays:
+def camera_rays_for(scene, integrator=None, width: int | None = None, height: int | None = None) -> CameraRays:
     """The camera rays of a ``width`` x ``height`` render (the film's by default) through the
     scene's whitted integrator (or ``integrator``), its counters and effects reset for it."""
     integrator = integrator if integrator is not None else scene.integrator()
     if not is_plugin(integrator, "whitted"):
-        raise WhittedError(f"adaptive and study renders need the whitted integrator, not "
-                           f"{integrator.class_name()} (render with --spp or --aa instead)")
+        raise WhittedError(
+            f"adaptive and study renders need the whitted integrator, not "
+            f"{integrator.class_name()} (render with --spp or --aa instead)"
+        )
     integrator.prepare(scene)
     return CameraRays(scene, integrator, width, height)

@@ -43,8 +43,7 @@ NEW_POINTS = ((1, 0), (0, 1), (1, 1), (2, 1), (1, 2))
 CHILD_CORNERS = ((0, 4, 5, 6), (4, 1, 6, 7), (5, 6, 2, 8), (6, 7, 8, 3))
 
 
-def render_corners(rays, threshold: float, depth: int, width: int, height: int,
-                   footprints: bool = False) -> Sampled:
+def render_corners(rays, threshold: float, depth: int, width: int, height: int, footprints: bool = False) -> Sampled:
     """Whitted's adaptive supersampling of a ``width`` x ``height`` film (see the manual).
 
     ``rays``: a `whitted.sampling.camera_rays.CameraRays`; ``footprints``: apply the footprint rule.
@@ -73,8 +72,10 @@ def render_corners(rays, threshold: float, depth: int, width: int, height: int,
     ids = [top_left, top_left + 1, top_left + width + 1, top_left + width + 2]
     needed = None
     if footprints:  # per pixel: the levels its corners' footprints need
-        worst = dr.maximum(dr.maximum(dr.gather(Float, rates, ids[0]), dr.gather(Float, rates, ids[1])),
-                           dr.maximum(dr.gather(Float, rates, ids[2]), dr.gather(Float, rates, ids[3])))
+        worst = dr.maximum(
+            dr.maximum(dr.gather(Float, rates, ids[0]), dr.gather(Float, rates, ids[1])),
+            dr.maximum(dr.gather(Float, rates, ids[2]), dr.gather(Float, rates, ids[3])),
+        )
         needed = levels_for(worst, depth)
     dr.eval(cx, cy, ids, needed)
 
@@ -99,7 +100,7 @@ def render_corners(rays, threshold: float, depth: int, width: int, height: int,
 
         # ---- The leaves: the mean of their corners, weighted by their area ----
         mean = sum((dr.gather(Color3f, values, k) for k in ids[1:]), dr.gather(Color3f, values, ids[0]))
-        weight = 0.25 / float(4 ** level)
+        weight = 0.25 / float(4**level)
         for c in range(3):
             dr.scatter_reduce(dr.ReduceOp.Add, image[c], mean[c] * weight, pixel, ~split)
         dr.eval(image)
@@ -124,8 +125,9 @@ def render_corners(rays, threshold: float, depth: int, width: int, height: int,
         first = dr.gather(UInt32, owner, point) == lane
         unique = dr.compress(first)
         rank = dr.prefix_sum(dr.select(first, UInt32(1), UInt32(0)))  # exclusive
-        new_values, new_colours, _ = rays.trace_points(dr.gather(UInt32, i, unique),
-                                                       dr.gather(UInt32, j, unique), scale)
+        new_values, new_colours, _ = rays.trace_points(
+            dr.gather(UInt32, i, unique), dr.gather(UInt32, j, unique), scale
+        )
         base = dr.width(values)  # the new points' ids follow the ones traced before
         new_id = base + dr.gather(UInt32, rank, dr.gather(UInt32, owner, point))  # per lane
         values, colours = append(values, new_values), append(colours, new_colours)
@@ -137,7 +139,7 @@ def render_corners(rays, threshold: float, depth: int, width: int, height: int,
         child = dr.arange(UInt32, 4 * splitting)
         mother, quarter = child // 4, child % 4
         of = dr.gather(UInt32, parents, mother)
-        known = [dr.gather(UInt32, k, of) for k in ids]                     # 0..3
+        known = [dr.gather(UInt32, k, of) for k in ids]  # 0..3
         known += [dr.gather(UInt32, new_id, mother * 5 + w) for w in range(5)]  # 4..8
         ids = []
         for k in range(4):  # the child's corner k, by its quarter (CHILD_CORNERS)
@@ -151,8 +153,14 @@ def render_corners(rays, threshold: float, depth: int, width: int, height: int,
 
     result = np.stack([np.array(channel) for channel in image], axis=-1).reshape(height, width, 3)
     # (every corner traced once: ``traced`` camera rays, which the integrator counted too)
-    return Sampled(result.astype(np.float32), 2 ** depth, rays=rays.counted_since(before),
-                   split_cells=split_total, for_texture=for_texture, levels=levels)
+    return Sampled(
+        result.astype(np.float32),
+        2**depth,
+        rays=rays.counted_since(before),
+        split_cells=split_total,
+        for_texture=for_texture,
+        levels=levels,
+    )
 
 
 def append(first, second):

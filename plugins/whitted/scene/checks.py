@@ -24,11 +24,16 @@ SAMPLERS = ("independent", "stratified", "multijitter", "orthogonal", "ldsampler
 POSITIVE = {("sphere", "radius")} | {(kind, name) for kind in DIELECTRICS for name in ("int_ior", "ext_ior")}
 AT_LEAST_ONE = {("hdrfilm", "width"), ("hdrfilm", "height")} | {(kind, "sample_count") for kind in SAMPLERS}
 UNIT_RANGE = {(kind, "specular_transmittance") for kind in ("dielectric", "thindielectric", "roughdielectric")}
-NON_NEGATIVE = {("point", "intensity"), ("diffuse", "reflectance"), ("conductor", "specular_reflectance"),
-                ("dielectric", "specular_reflectance"), ("thindielectric", "specular_reflectance")}
+NON_NEGATIVE = {
+    ("point", "intensity"),
+    ("diffuse", "reflectance"),
+    ("conductor", "specular_reflectance"),
+    ("dielectric", "specular_reflectance"),
+    ("thindielectric", "specular_reflectance"),
+}
 VALUE_TAGS = {"float", "integer", "rgb", "point", "vector"}
 TRANSFORM_TAGS = {"translate", "rotate", "scale", "lookat", "matrix"}
-INT32_MAX = 2 ** 31 - 1
+INT32_MAX = 2**31 - 1
 
 
 def _describe(node, parent) -> str:
@@ -51,23 +56,26 @@ def _text(text: str, values: dict[str, str], defines: dict[str, object]) -> str:
     if substituted == text:
         return f"'{text}'"
     names = scenefile.PARAMETER.findall(text)
-    sources = [f"-D {name}={defines[name]}" if name in defines
-               else f"<default name=\"{name}\" value=\"{values.get(name)}\">" for name in names]
+    sources = [
+        f"-D {name}={defines[name]}" if name in defines else f'<default name="{name}" value="{values.get(name)}">'
+        for name in names
+    ]
     return f"'{text}', which {' and '.join(sources)} made '{substituted}'"
 
 
 def _check_transform(path, node, parent, values: dict[str, str], defines=None) -> None:
     """Every number of a transform step finite; a scale not 0 (it would flatten the shape away)."""
     owner = parent.get("name") if parent is not None else None
-    where = f"{path}: <{node.tag}> in <transform name=\"{owner}\">"
+    where = f'{path}: <{node.tag}> in <transform name="{owner}">'
     numbers = []
     for key, text in node.attrib.items():
         text = scenefile.substitute(text, values)
         try:
             numbers += _numbers([text])
         except ValueError:
-            raise WhittedError(f"{where}: attribute {key}={_text(node.get(key), values, defines or {})} "
-                               f"is not a number") from None
+            raise WhittedError(
+                f"{where}: attribute {key}={_text(node.get(key), values, defines or {})} is not a number"
+            ) from None
     if any(not math.isfinite(number) for number in numbers):
         raise WhittedError(f"{where}: must be finite, got {numbers}")
     if node.tag == "scale" and any(number == 0 for number in numbers):
@@ -89,12 +97,10 @@ def _check_file(scene: scenefile.SceneFile, node, parent, values: dict[str, str]
     missing, or fail reading it)."""
     text = scenefile.substitute(node.get("value"), values)
     if scene.resolve(text).is_dir():
-        raise WhittedError(f"{scene.file_of(node)}: {_describe(node, parent)}: '{text}' is a folder, "
-                           f"not a file")
+        raise WhittedError(f"{scene.file_of(node)}: {_describe(node, parent)}: '{text}' is a folder, not a file")
 
 
-def check_values(scene: scenefile.SceneFile, values: dict[str, str],
-                 defines: dict[str, object] | None = None) -> None:
+def check_values(scene: scenefile.SceneFile, values: dict[str, str], defines: dict[str, object] | None = None) -> None:
     """Refuse numbers Mitsuba would take silently but cannot render: NaN, a radius of 0, ...
 
     ``values``: the scene's defaults with the overrides applied; ``defines``: the overrides (a
@@ -117,16 +123,20 @@ def check_values(scene: scenefile.SceneFile, values: dict[str, str],
         if node.tag not in VALUE_TAGS or name is None:
             continue
         where = f"{scene.file_of(node)}: {_describe(node, parent)}"
-        texts = [node.get("value")] if node.get("value") is not None else [
-            node.get(axis) for axis in ("x", "y", "z") if node.get(axis) is not None]
-        written = node.get("value") if node.get("value") is not None else " ".join(texts)
+        texts = (
+            [node.get("value", "")]
+            if node.get("value") is not None
+            else [node.get(axis, "") for axis in ("x", "y", "z") if node.get(axis) is not None]
+        )
+        written = node.get("value", "") if node.get("value") is not None else " ".join(texts)
         substituted = [scenefile.substitute(text, values) for text in texts]
         for text in substituted:
             for unknown in scenefile.PARAMETER.findall(text):
                 if unknown in values:  # a value that names a parameter itself: not substituted again
                     continue
-                raise WhittedError(f"{where}: ${unknown} has no <default name=\"{unknown}\"> (declare "
-                                   f"it at the top of the scene)")
+                raise WhittedError(
+                    f'{where}: ${unknown} has no <default name="{unknown}"> (declare it at the top of the scene)'
+                )
         made = "" if substituted == texts else f" ({_text(written, values, defines)})"
         try:
             numbers = _numbers(substituted)

@@ -43,10 +43,10 @@ MAX_INCLUDE_DEPTH = 15  # Mitsuba's ParserConfig.max_include_depth
 @dataclass
 class SceneFile:
     path: Path
-    root: ElementTree.Element      # <scene>, every <include> replaced by what it includes
-    defaults: dict[str, str]       # the top-level <default> parameters, name -> value
-    used: set[str] = field(default_factory=set)    # the names used as $name anywhere
-    origins: dict = field(default_factory=dict)    # element -> the included file it comes from
+    root: ElementTree.Element  # <scene>, every <include> replaced by what it includes
+    defaults: dict[str, str]  # the top-level <default> parameters, name -> value
+    used: set[str] = field(default_factory=set)  # the names used as $name anywhere
+    origins: dict = field(default_factory=dict)  # element -> the included file it comes from
     search: list[Path] = field(default_factory=list)  # the <path> folders, the latest first
 
     def values(self, overrides: dict[str, object] | None = None) -> dict[str, str]:
@@ -55,12 +55,16 @@ class SceneFile:
         values = dict(self.defaults)
         for name, value in (overrides or {}).items():
             if name not in self.defaults:
-                raise WhittedError(f"{self.path}: the scene has no <default name=\"{name}\"> to override "
-                                   f"(declare it and use ${name} where it belongs)")
+                raise WhittedError(
+                    f'{self.path}: the scene has no <default name="{name}"> to override '
+                    f"(declare it and use ${name} where it belongs)"
+                )
             if name not in self.used:
-                raise WhittedError(f"{self.path}: <default name=\"{name}\"> is used nowhere (no "
-                                   f"${name} in the scene), so setting it to '{value}' would change "
-                                   f"nothing (use ${name} where it belongs)")
+                raise WhittedError(
+                    f'{self.path}: <default name="{name}"> is used nowhere (no '
+                    f"${name} in the scene), so setting it to '{value}' would change "
+                    f"nothing (use ${name} where it belongs)"
+                )
             values[name] = str(value)
         return values
 
@@ -117,7 +121,7 @@ def _parse(path: Path, included_by: Path | None = None) -> ElementTree.Element:
     version = root.get("version")
     if version is None:
         what = "<scene>" if root.tag == "scene" else f"the root element <{root.tag}>"
-        raise WhittedError(f"{path}: {what} has no version attribute (use version=\"{SCENE_VERSION}\"){by}")
+        raise WhittedError(f'{path}: {what} has no version attribute (use version="{SCENE_VERSION}"){by}')
     if not re.fullmatch(r"[23]\.\d+\.\d+", version):
         raise WhittedError(f"{path}: scene version '{version}' is not supported (use {SCENE_VERSION}){by}")
     return root
@@ -144,18 +148,19 @@ class _Includes:
                 index += 1
                 continue
             nodes = self.included(child, file, chain, depth)
-            element[index:index + 1] = nodes
+            element[index : index + 1] = nodes
             index += len(nodes)
 
     def included(self, include, file: Path, chain: list[Path], depth: int) -> list:
         """The elements an <include> stands for, their own includes expanded."""
         name = include.get("filename")
-        where = f"{file}: <include filename=\"{name}\">"
+        where = f'{file}: <include filename="{name}">'
         if not name:
             raise WhittedError(f"{file}: <include> needs a filename attribute")
         if depth + 1 >= MAX_INCLUDE_DEPTH:
-            raise WhittedError(f"{where}: includes nest more than {MAX_INCLUDE_DEPTH} deep "
-                               f"(does a file include itself?)")
+            raise WhittedError(
+                f"{where}: includes nest more than {MAX_INCLUDE_DEPTH} deep (does a file include itself?)"
+            )
         text = substitute(name, self.defaults)
         folders = [file.parent, *chain, *self.search, self.main.parent, Path.cwd()]
         target = resolve(text, folders)
@@ -195,13 +200,13 @@ def read(path: str | os.PathLike) -> SceneFile:
     root = _parse(path)
     if root.tag != "scene":
         raise WhittedError(f"{path}: the root element is <{root.tag}>, not <scene>")
-    declared = {}
+    declared: dict[str, str] = {}
     for node in root:  # the main file's own defaults, for $names in include filenames
         if node.tag == "default" and node.get("name") and node.get("value") is not None:
-            declared.setdefault(node.get("name"), node.get("value"))
+            declared.setdefault(node.get("name", ""), node.get("value", ""))
     includes = _Includes(path, declared)
     includes.expand(root, path, [])
-    defaults = {}
+    defaults: dict[str, str] = {}
     top = set(root)
     used = set()
     for node in root.iter():
@@ -209,9 +214,9 @@ def read(path: str | os.PathLike) -> SceneFile:
             name, value = node.get("name"), node.get("value")
             where = includes.origins.get(node, path)
             if not name or value is None:
-                raise WhittedError(f"{where}: <default name=\"{name}\"> needs both a name and a value")
+                raise WhittedError(f'{where}: <default name="{name}"> needs both a name and a value')
             if node not in top:
-                raise WhittedError(f"{where}: <default name=\"{name}\"> must be at the top level of <scene>")
+                raise WhittedError(f'{where}: <default name="{name}"> must be at the top level of <scene>')
             defaults.setdefault(name, value)  # the first declaration counts, as in Mitsuba
             continue
         for text in node.attrib.values():
@@ -222,6 +227,7 @@ def read(path: str | os.PathLike) -> SceneFile:
 def substitute(text: str, values: dict[str, str], missing=None) -> str:
     """``text`` with every ``$name`` replaced by ``values[name]``. A name without a value is left
     as it is, or passed to ``missing(name)`` (which returns the replacement or raises)."""
+
     def replace(match):
         name = match.group(1)
         if name in values:

@@ -66,11 +66,11 @@ def define():
         def __init__(self, props):
             super().__init__(props)
             self.color0 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color0", 0.0)))
-            self.color1 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color1",
-                                                                 [0.8, 0.0, 0.8])))
+            self.color1 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color1", [0.8, 0.0, 0.8])))
             self.axis_a, self.axis_b = params.axes(props, "checker3d", "axes", "yz")
-            self.scale = params.opaque(mi.Float(params.number(props, "checker3d", "scale", 1.0,
-                                                              minimum=0.0, exclusive=True)))
+            self.scale = params.opaque(
+                mi.Float(params.number(props, "checker3d", "scale", 1.0, minimum=0.0, exclusive=True))
+            )
             self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
             params.reject_unknown(props, "checker3d")
             self._spectra = (params.Upsampled(self.color0), params.Upsampled(self.color1))
@@ -111,7 +111,7 @@ def define():
             callback.put("color1", self.color1, mi.ParamFlags.Differentiable)
             callback.put("scale", self.scale, mi.ParamFlags.Differentiable | mi.ParamFlags.Discontinuous)
 
-        def parameters_changed(self, keys=[]):
+        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
             named = params.who(self, "checker3d")
 
             def check():  # the constructor's rules
@@ -126,7 +126,9 @@ def define():
                 spectrum.refresh(value)
 
         def to_string(self):
-            return (f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
-                    f"rounding={self.rounding}, color0={list(self.color0)}, color1={list(self.color1)}]")
+            return (
+                f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
+                f"rounding={self.rounding}, color0={list(self.color0)}, color1={list(self.color1)}]"
+            )
 
     return Checker3d

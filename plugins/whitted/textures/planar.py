@@ -84,8 +84,11 @@ def define():
                 if not all(math.isfinite(v) for v in corner):
                     params.fail(named, name, f"must be finite, got ({corner[0]}, {corner[1]})")
             if not (hi[0] != lo[0] and hi[1] != lo[1]):
-                params.fail(named, "max", "must differ from 'min' in both coordinates "
-                                          f"(min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))")
+                params.fail(
+                    named,
+                    "max",
+                    f"must differ from 'min' in both coordinates (min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))",
+                )
             width, height = footprint.resolution(self.image)
             self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
 
@@ -95,8 +98,7 @@ def define():
 
         def corners(self):
             """((a1, b1), (a2, b2)) as Python floats."""
-            return tuple(tuple(params.scalar_of(point[i]) for i in range(2))
-                         for point in (self.min, self.max))
+            return tuple(tuple(params.scalar_of(point[i]) for i in range(2)) for point in (self.min, self.max))
 
         def uv(self, p):
             """The brief's (s, t) at world points p."""
@@ -112,7 +114,7 @@ def define():
             callback.put("max", self.max, mi.ParamFlags.Differentiable)
             callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
-        def parameters_changed(self, keys=[]):
+        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
             named = params.who(self, "planar")
 
             def check():
@@ -126,7 +128,6 @@ def define():
 
         def to_string(self):
             lo, hi = self.corners()
-            return (f"Planar[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, "
-                    f"min={lo}, max={hi}, image={self.image}]")
+            return f"Planar[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, min={lo}, max={hi}, image={self.image}]"
 
     return Planar

@@ -87,7 +87,7 @@ def define():
         def traverse(self, callback):
             callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
-        def parameters_changed(self, keys=[]):
+        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
             named = params.who(self, "spheremap")
             self._accepted.update(named, lambda: params.check_image(named, "image", self.image))
             self.texels = footprint.resolution(self.image)

@@ -90,13 +90,15 @@ import numpy as np
 
 from ..errors import WhittedError
 from .check_limits import DE_LIMIT, MEAN_LIMIT, SHARE_LIMIT
-FINE = 3              # rays a pixel side of a one-ray scene's fine render (odd: one at the centre)
-REACH = 2             # fine rays either side of a pixel's centre ray in its colour range (2/3 pixel)
-NEIGHBOURS = 1        # pixels either side in a supersampled scene's colour range (3 x 3)
-AGREE = 1.0           # the heat map's grey: ΔE2000 at most this
+
+FINE = 3  # rays a pixel side of a one-ray scene's fine render (odd: one at the centre)
+REACH = 2  # fine rays either side of a pixel's centre ray in its colour range (2/3 pixel)
+NEIGHBOURS = 1  # pixels either side in a supersampled scene's colour range (3 x 3)
+AGREE = 1.0  # the heat map's grey: ΔE2000 at most this
 
 
 # ---- The stage ---------------------------------------------------------------------------------
+
 
 def stage_scene(name: str) -> Path:
     """The shipped stage ``name`` names: '4', '04', '04_shadows', 'shadows', 'stages/04_shadows',
@@ -115,6 +117,7 @@ def stage_scene(name: str) -> Path:
 
 # ---- The scene's colours at each pixel --------------------------------------------------------
 
+
 def _display(image) -> np.ndarray:
     """Linear RGB as a display shows it: NaN as 0, clamped to [0, 1] (float64)."""
     array = np.asarray(image, dtype=np.float64)[..., :3]
@@ -132,8 +135,10 @@ def range_of_rays(fine: np.ndarray, fine_side: int = FINE, reach: int = REACH):
     low = high = None
     for dy in range(2 * reach + 1):
         for dx in range(2 * reach + 1):
-            ray = padded[centre + dy: centre + dy + fine_side * height: fine_side,
-                         centre + dx: centre + dx + fine_side * width: fine_side]
+            ray = padded[
+                centre + dy : centre + dy + fine_side * height : fine_side,
+                centre + dx : centre + dx + fine_side * width : fine_side,
+            ]
             low = ray if low is None else np.minimum(low, ray)
             high = ray if high is None else np.maximum(high, ray)
     return low, high
@@ -145,8 +150,11 @@ def range_of_pixels(expected: np.ndarray, neighbours: int = NEIGHBOURS):
     pixels = _display(expected)
     height, width = pixels.shape[:2]
     padded = np.pad(pixels, ((neighbours, neighbours), (neighbours, neighbours), (0, 0)), mode="edge")
-    window = [padded[dy:dy + height, dx:dx + width]
-              for dy in range(2 * neighbours + 1) for dx in range(2 * neighbours + 1)]
+    window = [
+        padded[dy : dy + height, dx : dx + width]
+        for dy in range(2 * neighbours + 1)
+        for dx in range(2 * neighbours + 1)
+    ]
     return np.min(window, axis=0), np.max(window, axis=0)
 
 
@@ -162,16 +170,18 @@ def distance_to_range(colour_range, image) -> np.ndarray:
 
 # ---- The verdict -------------------------------------------------------------------------------
 
+
 @dataclass
 class Verdict:
     """What `judge` found; ``difference`` is the per-pixel CIEDE2000 to the scene's colours."""
+
     passed: bool
     width: int
     height: int
-    off: int            # pixels whose difference is over DE_LIMIT
-    allowed: int        # ... of which this many may be
-    mean: float         # the mean difference
-    flip: float         # mean LDR-FLIP of the image against the stage's own (for information)
+    off: int  # pixels whose difference is over DE_LIMIT
+    allowed: int  # ... of which this many may be
+    mean: float  # the mean difference
+    flip: float  # mean LDR-FLIP of the image against the stage's own (for information)
     difference: np.ndarray = field(repr=False)
     hints: list = field(default_factory=list)
 
@@ -184,10 +194,20 @@ class Verdict:
         return self.off / self.pixels
 
     def as_dict(self) -> dict:
-        return {"passed": self.passed, "width": self.width, "height": self.height,
-                "off": self.off, "allowed": self.allowed, "share": self.share, "mean": self.mean,
-                "flip": self.flip, "de_limit": DE_LIMIT, "share_limit": SHARE_LIMIT,
-                "mean_limit": MEAN_LIMIT, "hints": list(self.hints)}
+        return {
+            "passed": self.passed,
+            "width": self.width,
+            "height": self.height,
+            "off": self.off,
+            "allowed": self.allowed,
+            "share": self.share,
+            "mean": self.mean,
+            "flip": self.flip,
+            "de_limit": DE_LIMIT,
+            "share_limit": SHARE_LIMIT,
+            "mean_limit": MEAN_LIMIT,
+            "hints": list(self.hints),
+        }
 
 
 def allowed_pixels(pixels: int) -> int:
@@ -196,8 +216,9 @@ def allowed_pixels(pixels: int) -> int:
 
 
 def _passes(difference: np.ndarray) -> bool:
-    return (int((difference > DE_LIMIT).sum()) <= allowed_pixels(difference.size)
-            and float(difference.mean()) <= MEAN_LIMIT)
+    return (
+        int((difference > DE_LIMIT).sum()) <= allowed_pixels(difference.size) and float(difference.mean()) <= MEAN_LIMIT
+    )
 
 
 def judge(colour_range, image, expected) -> Verdict:
@@ -209,12 +230,20 @@ def judge(colour_range, image, expected) -> Verdict:
     difference = distance_to_range(colour_range, image)
     height, width = difference.shape
     _, flip = flip_map(linear_to_srgb(expected), linear_to_srgb(image))
-    return Verdict(passed=_passes(difference), width=width, height=height,
-                   off=int((difference > DE_LIMIT).sum()), allowed=allowed_pixels(difference.size),
-                   mean=float(difference.mean()), flip=flip, difference=difference)
+    return Verdict(
+        passed=_passes(difference),
+        width=width,
+        height=height,
+        off=int((difference > DE_LIMIT).sum()),
+        allowed=allowed_pixels(difference.size),
+        mean=float(difference.mean()),
+        flip=flip,
+        difference=difference,
+    )
 
 
 # ---- The heat map ------------------------------------------------------------------------------
+
 
 def heat_map(difference: np.ndarray, expected: np.ndarray) -> np.ndarray:
     """(H, W, 3) uint8 sRGB: ``expected`` in dark grey where the difference is at most AGREE,
@@ -260,6 +289,7 @@ def write_map(path: Path, verdict: Verdict, expected: np.ndarray) -> Path:
 
 # ---- The check ---------------------------------------------------------------------------------
 
+
 def read_student_image(path, linear: bool = False) -> np.ndarray:
     """The image to check as linear RGB (H, W, 3): `whitted.tools.compare.read_image`, or with
     ``linear`` a PNG's stored values as they are (no sRGB curve)."""
@@ -284,8 +314,7 @@ def _as_linear_values(srgb_decoded: np.ndarray) -> np.ndarray:
 def _render(scene, width: int, height: int, extra: dict, variant, spp=None):
     from ..render import render_file
 
-    image, stats = render_file(str(scene), size=f"{width}x{height}", spp=spp, extra=extra or None,
-                               variant=variant)
+    image, stats = render_file(str(scene), size=f"{width}x{height}", spp=spp, extra=extra or None, variant=variant)
     if not {"R", "G", "B"} <= set(stats.channels):
         raise WhittedError(f"{scene}: renders no RGB image (channels {', '.join(stats.channels)})")
     rgb = np.asarray(image, dtype=np.float64)
@@ -294,8 +323,9 @@ def _render(scene, width: int, height: int, extra: dict, variant, spp=None):
     return rgb[..., :3], stats
 
 
-def check_image(image_path, scene, *, extra: dict | None = None, variant: str | None = None,
-                linear: bool = False, map_path=None):
+def check_image(
+    image_path, scene, *, extra: dict | None = None, variant: str | None = None, linear: bool = False, map_path=None
+):
     """Check the image file ``image_path`` against ``scene`` (a file or a shipped scene's name)
     with its <default>s ``extra``: returns (Verdict, the stage's image (linear), the heat map's
     path). The image is read and the map's path checked before anything is rendered."""
@@ -305,9 +335,11 @@ def check_image(image_path, scene, *, extra: dict | None = None, variant: str | 
     map_path = map_path_for(image_path, map_path)
     height, width = image.shape[:2]
     if width * height * FINE * FINE > MAX_PIXELS:
-        raise WhittedError(f"{image_path}: {width}x{height} is too large to check (the check renders "
-                           f"{FINE}x{FINE} rays a pixel: at most {MAX_PIXELS // (FINE * FINE)} pixels, "
-                           f"e.g. 2048x2048)")
+        raise WhittedError(
+            f"{image_path}: {width}x{height} is too large to check (the check renders "
+            f"{FINE}x{FINE} rays a pixel: at most {MAX_PIXELS // (FINE * FINE)} pixels, "
+            f"e.g. 2048x2048)"
+        )
     expected, stats = _render(scene, width, height, extra, variant)
     fine = None
     if stats.spp > 1:
@@ -317,9 +349,14 @@ def check_image(image_path, scene, *, extra: dict | None = None, variant: str | 
         colour_range = range_of_rays(fine)
     verdict = judge(colour_range, image, expected)
     if not verdict.passed:
-        verdict.hints = _hints(image_path, image, colour_range, linear, stats.spp,
-                               lambda: fine if fine is not None else
-                               _render(scene, FINE * width, FINE * height, extra, variant, spp=1)[0])
+        verdict.hints = _hints(
+            image_path,
+            image,
+            colour_range,
+            linear,
+            stats.spp,
+            lambda: fine if fine is not None else _render(scene, FINE * width, FINE * height, extra, variant, spp=1)[0],
+        )
     write_map(map_path, verdict, expected)
     return verdict, expected, map_path
 
@@ -332,28 +369,33 @@ def _hints(image_path, image, colour_range, linear: bool, spp: int, fine_render)
     with Path(image_path).open("rb") as file:
         png = file.read(8).startswith(PNG_SIGNATURE)
     if png and not linear and _passes(distance_to_range(colour_range, _as_linear_values(image))):
-        hints.append("read as linear values it passes: your tracer writes its colours without the "
-                     "sRGB curve (encode them, or check with --linear)")
+        hints.append(
+            "read as linear values it passes: your tracer writes its colours without the "
+            "sRGB curve (encode them, or check with --linear)"
+        )
     if _passes(distance_to_range(colour_range, image[::-1])):
         hints.append("upside down it passes: the PNG's first row is the top of the image")
     if _passes(distance_to_range(colour_range, image[:, ::-1])):
-        hints.append("mirrored left to right it passes: your camera's horizontal axis points the "
-                     "wrong way")
+        hints.append("mirrored left to right it passes: your camera's horizontal axis points the wrong way")
     if spp > 1 and not hints and _passes(distance_to_range(range_of_rays(fine_render()), image)):
         side = math.isqrt(spp)
-        hints.append(f"it matches the scene shot with one ray a pixel: this stage wants {side}x{side} "
-                     f"rays a pixel, at the centres of its sub-cells (1/4 and 3/4 of the pixel for 2x2), "
-                     f"averaged")
+        hints.append(
+            f"it matches the scene shot with one ray a pixel: this stage wants {side}x{side} "
+            f"rays a pixel, at the centres of its sub-cells (1/4 and 3/4 of the pixel for 2x2), "
+            f"averaged"
+        )
     return hints
 
 
 def report_lines(verdict: Verdict, image_path, what: str, map_path) -> list[str]:
     """What ``whitted check`` prints: the verdict with its numbers, the hints, the map."""
     word = "PASS" if verdict.passed else "FAIL"
-    lines = [f"{word}: {image_path} against {what} at {verdict.width}x{verdict.height}: "
-             f"{verdict.off} of {verdict.pixels} pixels off by more than ΔE2000 {DE_LIMIT:g} "
-             f"(at most {verdict.allowed}), mean ΔE2000 {verdict.mean:.3f} (at most {MEAN_LIMIT:g}); "
-             f"FLIP {verdict.flip:.4f}"]
+    lines = [
+        f"{word}: {image_path} against {what} at {verdict.width}x{verdict.height}: "
+        f"{verdict.off} of {verdict.pixels} pixels off by more than ΔE2000 {DE_LIMIT:g} "
+        f"(at most {verdict.allowed}), mean ΔE2000 {verdict.mean:.3f} (at most {MEAN_LIMIT:g}); "
+        f"FLIP {verdict.flip:.4f}"
+    ]
     lines += [f"hint: {hint}" for hint in verdict.hints]
     lines.append(f"wrote {map_path} (the heat map: where the image leaves the scene's colours)")
     return lines

@@ -43,8 +43,6 @@ colour-science warns on import about optional packages (silenced here).
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -56,8 +54,7 @@ from ..images.exr import read_exr
 from ..images.png import read_png, write_png
 from ..images.textures import decoding_table  # the sRGB curve's value of every 8- or 16-bit level
 
-METRICS = ("flip_mean", "de2000_mean", "de2000_p99", "rmse", "max_abs", "frac_over_0_01",
-           "mean_abs", "nonfinite")
+METRICS = ("flip_mean", "de2000_mean", "de2000_p99", "rmse", "max_abs", "frac_over_0_01", "mean_abs", "nonfinite")
 LABELS = {
     "flip_mean": "FLIP mean (LDR)",
     "de2000_mean": "CIEDE2000 mean",
@@ -72,6 +69,7 @@ THRESHOLD = 0.01  # for frac_over_0_01
 
 
 # ---- The metrics -------------------------------------------------------------------------------
+
 
 def _as_rgb(image, name: str) -> np.ndarray:
     array = np.asarray(image)
@@ -93,10 +91,14 @@ def flip_map(ldr_a: np.ndarray, ldr_b: np.ndarray, magma: bool = False):
     """
     import flip_evaluator
 
-    error, mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(ldr_a, dtype=np.float32),
-                                             np.ascontiguousarray(ldr_b, dtype=np.float32),
-                                             "LDR", inputsRGB=True, applyMagma=magma,
-                                             computeMeanError=True)
+    error, mean, _ = flip_evaluator.evaluate(
+        np.ascontiguousarray(ldr_a, dtype=np.float32),
+        np.ascontiguousarray(ldr_b, dtype=np.float32),
+        "LDR",
+        inputsRGB=True,
+        applyMagma=magma,
+        computeMeanError=True,
+    )
     error = np.asarray(error, dtype=np.float32)
     return (error if magma else error[..., 0]), float(mean)
 
@@ -105,9 +107,10 @@ def delta_e_2000(linear_a: np.ndarray, linear_b: np.ndarray) -> np.ndarray:
     """Per-pixel CIEDE2000 of two linear sRGB images (H, W, 3): sRGB -> XYZ -> Lab (D65)."""
     colour = colour_science()
     space = colour.RGB_COLOURSPACES["sRGB"]
-    labs = [colour.XYZ_to_Lab(colour.RGB_to_XYZ(image, space, apply_cctf_decoding=False),
-                              space.whitepoint)
-            for image in (linear_a, linear_b)]
+    labs = [
+        colour.XYZ_to_Lab(colour.RGB_to_XYZ(image, space, apply_cctf_decoding=False), space.whitepoint)
+        for image in (linear_a, linear_b)
+    ]
     return np.asarray(colour.delta_E(labs[0], labs[1], method="CIE 2000"), dtype=np.float64)
 
 
@@ -132,7 +135,7 @@ def compare_images(a, b) -> dict:
         "flip_mean": flip_mean,
         "de2000_mean": float(de.mean()),
         "de2000_p99": float(np.percentile(de, 99)),
-        "rmse": float(np.sqrt(np.mean(diff ** 2))),
+        "rmse": float(np.sqrt(np.mean(diff**2))),
         "max_abs": float(diff.max()),
         "frac_over_0_01": float(np.mean(diff.max(axis=2) > THRESHOLD)),
         "mean_abs": float(diff.mean()),
@@ -164,8 +167,10 @@ def read_image(path) -> np.ndarray:
     if head.startswith(PNG_SIGNATURE):
         image = read_png_linear(path)
     elif head.startswith(JPEG_SIGNATURE):
-        raise WhittedError(f"{path}: is a JPEG file; JPEG's lossy compression changes every pixel "
-                           f"by more than a comparison allows: save the image as PNG")
+        raise WhittedError(
+            f"{path}: is a JPEG file; JPEG's lossy compression changes every pixel "
+            f"by more than a comparison allows: save the image as PNG"
+        )
     elif head.startswith(EXR_SIGNATURE) or path.suffix.lower() == ".exr":
         image = read_exr(path)  # "not a readable EXR file" for a damaged one
     else:
@@ -184,9 +189,11 @@ def read_png_linear(path) -> np.ndarray:
         clear = alpha < opaque
         if clear.any():
             row, col = (int(v) for v in np.argwhere(clear)[0])
-            raise WhittedError(f"{path}: has transparent pixels (alpha below {opaque} at "
-                               f"{int(clear.sum())} pixels, the first at x={col}, y={row}); save "
-                               f"the image without alpha (RGB) or with every pixel opaque")
+            raise WhittedError(
+                f"{path}: has transparent pixels (alpha below {opaque} at "
+                f"{int(clear.sum())} pixels, the first at x={col}, y={row}); save "
+                f"the image without alpha (RGB) or with every pixel opaque"
+            )
         pixels = pixels[..., :-1]
     colour = pixels if pixels.shape[2] == 3 else np.repeat(pixels, 3, axis=2)
     return decoding_table(pixels.dtype)[colour].astype(np.float32)

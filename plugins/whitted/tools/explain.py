@@ -34,8 +34,13 @@ import numpy as np
 from ..errors import WhittedError
 from ..render.options import RenderOptions
 
-KIND_LABELS = {"camera": "camera", "reflected": "reflected", "refracted": "refracted",
-               "passthrough": "pass-through", "shadow": "shadow"}
+KIND_LABELS = {
+    "camera": "camera",
+    "reflected": "reflected",
+    "refracted": "refracted",
+    "passthrough": "pass-through",
+    "shadow": "shadow",
+}
 VARIANT = "scalar_rgb"  # the one scalar variant Mitsuba ships with colour (no scalar_mono)
 SUM_TOLERANCE = 1e-5  # the recorded contributions against the integrator's value (relative to max(1, |v|))
 
@@ -43,23 +48,32 @@ SUM_TOLERANCE = 1e-5  # the recorded contributions against the integrator's valu
 @dataclass
 class Explanation:
     """A pixel's ray trees and what they sum to."""
+
     scene: Path
     pixel: tuple[int, int]
     size: tuple[int, int]
     variant: str
-    side: int                 # n of the n x n camera rays
-    value: list[float]        # the pixel: the mean of its camera rays' radiance
-    rays: list                # RayNode per camera ray
-    ray_values: list          # what the integrator returned for each camera ray
-    positions: list           # each camera ray's film position (x, y) in pixels
-    note: str = ""            # how the render's own samples differ, where they do
+    side: int  # n of the n x n camera rays
+    value: list[float]  # the pixel: the mean of its camera rays' radiance
+    rays: list  # RayNode per camera ray
+    ray_values: list  # what the integrator returned for each camera ray
+    positions: list  # each camera ray's film position (x, y) in pixels
+    note: str = ""  # how the render's own samples differ, where they do
 
     def as_dict(self) -> dict:
-        return {"scene": str(self.scene), "pixel": list(self.pixel), "size": list(self.size),
-                "variant": self.variant, "camera_rays": self.side * self.side, "value": self.value,
-                "note": self.note or None,
-                "rays": [dict(root.as_dict(), value=value, film_position=position)
-                         for root, value, position in zip(self.rays, self.ray_values, self.positions)]}
+        return {
+            "scene": str(self.scene),
+            "pixel": list(self.pixel),
+            "size": list(self.size),
+            "variant": self.variant,
+            "camera_rays": self.side * self.side,
+            "value": self.value,
+            "note": self.note or None,
+            "rays": [
+                dict(root.as_dict(), value=value, film_position=position)
+                for root, value, position in zip(self.rays, self.ray_values, self.positions)
+            ],
+        }
 
 
 def parse_pixel(text: str, width: int, height: int) -> tuple[int, int]:
@@ -68,11 +82,13 @@ def parse_pixel(text: str, width: int, height: int) -> tuple[int, int]:
     try:
         x, y = (int(part) for part in parts)
     except ValueError:
-        raise WhittedError(f"--pixel '{text}': expected X,Y, two whole numbers like 120,96 "
-                           f"(0,0 is the top left pixel)") from None
+        raise WhittedError(
+            f"--pixel '{text}': expected X,Y, two whole numbers like 120,96 (0,0 is the top left pixel)"
+        ) from None
     if not (0 <= x < width and 0 <= y < height):
-        raise WhittedError(f"--pixel {x},{y}: outside the {width}x{height} film (X from 0 to "
-                           f"{width - 1}, Y from 0 to {height - 1})")
+        raise WhittedError(
+            f"--pixel {x},{y}: outside the {width}x{height} film (X from 0 to {width - 1}, Y from 0 to {height - 1})"
+        )
     return x, y
 
 
@@ -90,9 +106,11 @@ def explain(options: RenderOptions, pixel: str) -> Explanation:
     scene = load_into_mitsuba(options.scene, options.overrides, inspect=True)
     integrator = scene.integrator()
     if not is_plugin(integrator, "whitted"):
-        raise WhittedError(f"{options.path}: explain follows the whitted integrator's rays; this "
-                           f"scene's integrator is {integrator.class_name()} (give the scene "
-                           f'<integrator type="whitted"/>)')
+        raise WhittedError(
+            f"{options.path}: explain follows the whitted integrator's rays; this "
+            f"scene's integrator is {integrator.class_name()} (give the scene "
+            f'<integrator type="whitted"/>)'
+        )
     sensor = scene.sensors()[0]
     width, height = (int(v) for v in sensor.film().size())
     x, y = parse_pixel(pixel, width, height)
@@ -100,9 +118,11 @@ def explain(options: RenderOptions, pixel: str) -> Explanation:
     side = max(1, math.isqrt(spp))
     note = ""
     if not at_sub_cell_centres(sensor, side * side):
-        note = (f"the scene's {sensor.sampler().class_name()} and "
-                f"{sensor.film().rfilter().class_name()} place the render's samples otherwise: "
-                f"these are {side}x{side} rays at the pixel's sub-cell centres")
+        note = (
+            f"the scene's {sensor.sampler().class_name()} and "
+            f"{sensor.film().rfilter().class_name()} place the render's samples otherwise: "
+            f"these are {side}x{side} rays at the pixel's sub-cell centres"
+        )
     recorder = RayTree()
     integrator.recorder = recorder
     try:
@@ -118,13 +138,26 @@ def explain(options: RenderOptions, pixel: str) -> Explanation:
     for root, value in zip(recorder.roots, values):
         total = root.total()
         if max(abs(t - v) / max(1.0, abs(v)) for t, v in zip(total, value)) > SUM_TOLERANCE:
-            raise WhittedError(f"{options.path}: pixel {x},{y}: the recorded tree sums to {total}, "
-                               f"the integrator returned {list(value)} (a recorder bug: please report)")
-    return Explanation(options.path, (x, y), (width, height), mi.variant(), side,
-                       values.mean(axis=0).tolist(), recorder.roots, values.tolist(), positions, note)
+            raise WhittedError(
+                f"{options.path}: pixel {x},{y}: the recorded tree sums to {total}, "
+                f"the integrator returned {list(value)} (a recorder bug: please report)"
+            )
+    return Explanation(
+        options.path,
+        (x, y),
+        (width, height),
+        mi.variant(),
+        side,
+        values.mean(axis=0).tolist(),
+        recorder.roots,
+        values.tolist(),
+        positions,
+        note,
+    )
 
 
 # ---- Text --------------------------------------------------------------------------------------
+
 
 def numbers(values, digits: int = 4) -> str:
     values = list(values)
@@ -143,13 +176,17 @@ def describe_hit(node) -> str:
     if node.hit is None:
         return "missed everything: left the scene"
     hit = node.hit
-    return (f"hit {named(hit, 'shape')} with bsdf {named(hit, 'bsdf')} at t = {hit['distance']:.4g}, "
-            f"p = {numbers(hit['point'])}, n = {numbers(hit['normal'], 3)}, {hit['side']}")
+    return (
+        f"hit {named(hit, 'shape')} with bsdf {named(hit, 'bsdf')} at t = {hit['distance']:.4g}, "
+        f"p = {numbers(hit['point'])}, n = {numbers(hit['normal'], 3)}, {hit['side']}"
+    )
 
 
 def describe_light(entry: dict) -> str:
-    parts = [f"light {('%r' % entry['light']) if entry['light'] else 'a ' + entry['light_type']}"
-             f" ({entry['light_type']}{', sampled' if entry['sampled'] else ''})"]
+    parts = [
+        f"light {repr(entry['light']) if entry['light'] else 'a ' + entry['light_type']}"
+        f" ({entry['light_type']}{', sampled' if entry['sampled'] else ''})"
+    ]
     if "n_dot_l" in entry:
         parts.append(f"n.l = {entry['n_dot_l']:.4g}")
     if not entry["lit"]:
@@ -173,8 +210,10 @@ def tree_lines(node, prefix: str = "", last: bool = True, top: bool = True) -> l
     label = KIND_LABELS[node.kind]
     if node.kind == "shadow":
         hit = node.hit
-        return [f"{prefix}{branch}shadow ray toward {named(hit, 'light')}: transmittance "
-                f"{numbers(hit['transmittance'] or [1.0])}"]
+        return [
+            f"{prefix}{branch}shadow ray toward {named(hit, 'light')}: transmittance "
+            f"{numbers(hit['transmittance'] or [1.0])}"
+        ]
     weight = "" if node.kind == "camera" else f" weight {numbers(node.weight)}, beta {numbers(node.throughput)}"
     lines = [f"{prefix}{branch}{label} ray (depth {node.depth}){weight}: {describe_hit(node)}"]
     inner = prefix + ("" if top else ("   " if last else "│  "))
@@ -194,14 +233,17 @@ def tree_lines(node, prefix: str = "", last: bool = True, top: bool = True) -> l
 def text(explanation: Explanation) -> str:
     e = explanation
     count = e.side * e.side
-    lines = [f"pixel {e.pixel[0]},{e.pixel[1]} of {e.scene} ({e.size[0]}x{e.size[1]}, {e.variant}): "
-             f"{numbers(e.value, 6)} = the mean of {count} camera ray{'s' if count > 1 else ''}"]
+    lines = [
+        f"pixel {e.pixel[0]},{e.pixel[1]} of {e.scene} ({e.size[0]}x{e.size[1]}, {e.variant}): "
+        f"{numbers(e.value, 6)} = the mean of {count} camera ray{'s' if count > 1 else ''}"
+    ]
     if e.note:
         lines.append(f"({e.note})")
     for k, (root, value, position) in enumerate(zip(e.rays, e.ray_values, e.positions)):
         lines.append("")
-        lines.append(f"camera ray {k + 1} of {count}, film ({position[0]:.4g}, {position[1]:.4g}): "
-                     f"radiance {numbers(value, 6)}")
+        lines.append(
+            f"camera ray {k + 1} of {count}, film ({position[0]:.4g}, {position[1]:.4g}): radiance {numbers(value, 6)}"
+        )
         lines += tree_lines(root)
     return "\n".join(lines)
 
@@ -211,6 +253,7 @@ def as_json(explanation: Explanation) -> str:
 
 
 # ---- The picture -------------------------------------------------------------------------------
+
 
 def plot(explanation: Explanation, path, ray: int = 0):
     """Draw camera ray ``ray``'s tree (rays as edges with their weights, hits as nodes, shadow
@@ -237,16 +280,20 @@ def plot(explanation: Explanation, path, ray: int = 0):
         return places[id(node)][1]
 
     place(root, 0)
-    colours = {"camera": "black", "reflected": "tab:blue", "refracted": "tab:green",
-               "passthrough": "tab:orange", "shadow": "tab:gray"}
-    figure, axes = plt.subplots(figsize=(3 + 2.6 * max(d for d, _ in places.values()),
-                                         1.5 + 0.55 * leaves[0]))
+    colours = {
+        "camera": "black",
+        "reflected": "tab:blue",
+        "refracted": "tab:green",
+        "passthrough": "tab:orange",
+        "shadow": "tab:gray",
+    }
+    figure, axes = plt.subplots(figsize=(3 + 2.6 * max(d for d, _ in places.values()), 1.5 + 0.55 * leaves[0]))
 
     def draw(node):
         x, y = places[id(node)]
         hit = node.hit or {}
         if node.kind == "shadow":
-            label = str(hit.get('light') or hit.get('light_type'))
+            label = str(hit.get("light") or hit.get("light_type"))
         elif node.hit is None:
             label = "miss"
         else:
@@ -254,14 +301,28 @@ def plot(explanation: Explanation, path, ray: int = 0):
             label = f"{label}\n{hit.get('bsdf') or hit.get('bsdf_type')}"
         if node.contribution is not None and node.kind != "shadow":
             label += f"\n+{numbers(node.contribution, 3)}"
-        axes.annotate(label, (x, y), ha="center", va="center", fontsize=7,
-                      bbox=dict(boxstyle="round", fc="white", ec=colours[node.kind]))
+        axes.annotate(
+            label,
+            (x, y),
+            ha="center",
+            va="center",
+            fontsize=7,
+            bbox=dict(boxstyle="round", fc="white", ec=colours[node.kind]),
+        )
         for child in node.children:
             cx, cy = places[id(child)]
-            axes.plot([x, cx], [y, cy], color=colours[child.kind], zorder=0,
-                      linestyle="--" if child.kind == "shadow" else "-")
-            axes.text((x + cx) / 2, (y + cy) / 2, f"{KIND_LABELS[child.kind]}\n{numbers(child.weight, 3)}",
-                      fontsize=6, color=colours[child.kind], ha="center", va="bottom")
+            axes.plot(
+                [x, cx], [y, cy], color=colours[child.kind], zorder=0, linestyle="--" if child.kind == "shadow" else "-"
+            )
+            axes.text(
+                (x + cx) / 2,
+                (y + cy) / 2,
+                f"{KIND_LABELS[child.kind]}\n{numbers(child.weight, 3)}",
+                fontsize=6,
+                color=colours[child.kind],
+                ha="center",
+                va="bottom",
+            )
             draw(child)
 
     draw(root)
@@ -269,8 +330,11 @@ def plot(explanation: Explanation, path, ray: int = 0):
     axes.set_ylim(leaves[0] - 0.4, -0.6)
     axes.axis("off")
     e = explanation
-    axes.set_title(f"{Path(e.scene).name}, pixel {e.pixel[0]},{e.pixel[1]}: camera ray {ray + 1} of "
-                   f"{e.side * e.side}, radiance {numbers(e.ray_values[ray], 4)}", fontsize=9)
+    axes.set_title(
+        f"{Path(e.scene).name}, pixel {e.pixel[0]},{e.pixel[1]}: camera ray {ray + 1} of "
+        f"{e.side * e.side}, radiance {numbers(e.ray_values[ray], 4)}",
+        fontsize=9,
+    )
     figure.tight_layout()
 
     def write(temp):

@@ -37,10 +37,10 @@ from __future__ import annotations
 import math
 import time
 
+import whitted
+
 import mitsuba as mi
 import numpy as np
-
-import whitted
 
 from ..images.colour import linear_to_srgb
 from ..render.lights import scaled_lights, typical_distance
@@ -63,18 +63,29 @@ def jittered_sensor(scene, spp: int, size: tuple[int, int] | None = None):
     params = mi.traverse(sensor)
     size = size or tuple(int(v) for v in sensor.film().size())
     matrix = np.array(params["to_world"].matrix, dtype=np.float64).reshape(4, 4)
-    return mi.load_dict({
-        "type": "perspective", "fov": float(np.ravel(params["x_fov"])[0]), "fov_axis": "x",
-        "near_clip": float(params["near_clip"]), "far_clip": float(params["far_clip"]),
-        "to_world": mi.ScalarTransform4f(mi.ScalarMatrix4f(matrix)),
-        "film": {"type": "hdrfilm", "width": int(size[0]), "height": int(size[1]),
-                 "rfilter": {"type": "box"}, "pixel_format": "rgb"},
-        "sampler": {"type": "stratified", "sample_count": spp, "jitter": True},
-    }, parallel=False)
+    return mi.load_dict(
+        {
+            "type": "perspective",
+            "fov": float(np.ravel(params["x_fov"])[0]),
+            "fov_axis": "x",
+            "near_clip": float(params["near_clip"]),
+            "far_clip": float(params["far_clip"]),
+            "to_world": mi.ScalarTransform4f(mi.ScalarMatrix4f(matrix)),
+            "film": {
+                "type": "hdrfilm",
+                "width": int(size[0]),
+                "height": int(size[1]),
+                "rfilter": {"type": "box"},
+                "pixel_format": "rgb",
+            },
+            "sampler": {"type": "stratified", "sample_count": spp, "jitter": True},
+        },
+        parallel=False,
+    )
 
 
 PHYSICAL = "volpath"  # the path tracer of the comparison (see the module's manual)
-DEPTH = 16             # whitted's depth in the comparison; the path tracer's max_depth is one more
+DEPTH = 16  # whitted's depth in the comparison; the path tracer's max_depth is one more
 
 
 def physical_integrator(integrator: str | None = None):
@@ -83,8 +94,9 @@ def physical_integrator(integrator: str | None = None):
     return load_integrator(integrator or f"{PHYSICAL}:max_depth={DEPTH + 1}")
 
 
-def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
-                   integrator: str | None = None, echo=None) -> dict:
+def compare_models(
+    scene_path, *, size: str | None = None, spp: int = 1024, integrator: str | None = None, echo=None
+) -> dict:
     """Render the three images of the module's manual; returns them with times and metrics.
 
     ``echo``: called with a line of progress per render (or None).
@@ -108,8 +120,9 @@ def compare_models(scene_path, *, size: str | None = None, spp: int = 1024,
         scale(math.pi * d0 * d0)
         matched = whitted_with(scene, units="mitsuba", ambient=0.0, max_depth=DEPTH)
         results["whitted"], results["whitted_s"] = timed("whitted in Mitsuba's units", integrator=matched)
-        results["path"], results["path_s"] = timed(f"{name} at {spp} spp", integrator=physical,
-                                                   sensor=jittered_sensor(scene, spp))
+        results["path"], results["path_s"] = timed(
+            f"{name} at {spp} spp", integrator=physical, sensor=jittered_sensor(scene, spp)
+        )
     metrics = compare_images(results["whitted"], results["path"])
     results["flip_map"] = metrics.pop("flip_map")
     results["metrics"] = metrics
@@ -132,15 +145,18 @@ def figure(results: dict, path) -> None:
     panels = [
         (linear_to_srgb(results["brief"]), f"whitted, the brief's light\n({results['brief_s']:.2f} s)"),
         (linear_to_srgb(results["whitted"]), f"whitted, Mitsuba's units\n({results['whitted_s']:.2f} s)"),
-        (linear_to_srgb(results["path"]),
-         f"{results['integrator']}, {results['spp']} spp\n({results['path_s']:.1f} s)"),
-        (results["flip_map"], f"FLIP, whitted vs {results['integrator']}\nmean {m['flip_mean']:.3f}, "
-                              f"ΔE2000 {m['de2000_mean']:.2f}"),
+        (
+            linear_to_srgb(results["path"]),
+            f"{results['integrator']}, {results['spp']} spp\n({results['path_s']:.1f} s)",
+        ),
+        (
+            results["flip_map"],
+            f"FLIP, whitted vs {results['integrator']}\nmean {m['flip_mean']:.3f}, ΔE2000 {m['de2000_mean']:.2f}",
+        ),
     ]
     figure, axes = plt.subplots(1, 4, figsize=(16, 4.6))
     for axis, (image, title) in zip(axes, panels):
-        axis.imshow(image, cmap="magma" if image.ndim == 2 else None, vmin=0, vmax=1,
-                    interpolation="nearest")
+        axis.imshow(image, cmap="magma" if image.ndim == 2 else None, vmin=0, vmax=1, interpolation="nearest")
         axis.set_title(title, fontsize=10)
         axis.axis("off")
     figure.tight_layout()
@@ -165,5 +181,10 @@ def study_row(scene, width: int, height: int, spp: int, integrator: str | None =
             image = np.array(mi.render(scene, integrator=physical, sensor=sensor), dtype=np.float32)
             seconds = time.perf_counter() - start
     metrics = compare_images(truth, image[..., :3])
-    return {"time_s": seconds, "compile_s": compile_seconds(history.kernels), "d0": d0,
-            "rays": {"camera": width * height * spp}, "metrics": metrics}
+    return {
+        "time_s": seconds,
+        "compile_s": compile_seconds(history.kernels),
+        "d0": d0,
+        "rays": {"camera": width * height * spp},
+        "metrics": metrics,
+    }

@@ -21,8 +21,7 @@ LINE_PATTERN = re.compile(r"whitted: [a-z]+ \d+/\d+ \(\d+\.\d s\): ")
 class Progress:
     """Steps of a task: ``step(label)`` after each; ``close()`` (or ``with``) at the end."""
 
-    def __init__(self, total: int, task: str, stream=None, enabled: bool = True,
-                 min_seconds: float = 0.0):
+    def __init__(self, total: int, task: str, stream=None, enabled: bool = True, min_seconds: float = 0.0):
         self.total, self.task, self.done = total, task, 0
         self.stream = stream if stream is not None else sys.stderr
         self.enabled, self.min_seconds = enabled, min_seconds
@@ -31,8 +30,13 @@ class Progress:
         if enabled and _is_terminal(self.stream):
             from tqdm import tqdm
 
-            self.bar = tqdm(total=total, desc=task, file=self.stream, leave=False,
-                            bar_format="{desc} {bar} {n_fmt}/{total_fmt} [{elapsed}] {postfix}")
+            self.bar = tqdm(
+                total=total,
+                desc=task,
+                file=self.stream,
+                leave=False,
+                bar_format="{desc} {bar} {n_fmt}/{total_fmt} [{elapsed}] {postfix}",
+            )
 
     def show(self, label: str) -> None:
         """What is being done now (a terminal's bar shows it; a log waits for the step)."""
@@ -49,8 +53,13 @@ class Progress:
         elif self.enabled:
             now = time.perf_counter()
             if now - self.last >= self.min_seconds:
-                print(LINE.format(task=self.task, done=self.done, total=self.total,
-                                  seconds=now - self.start, label=label), file=self.stream, flush=True)
+                print(
+                    LINE.format(
+                        task=self.task, done=self.done, total=self.total, seconds=now - self.start, label=label
+                    ),
+                    file=self.stream,
+                    flush=True,
+                )
             self.last = now
 
     def write(self, text: str) -> None:

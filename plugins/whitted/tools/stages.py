@@ -31,8 +31,7 @@ def stage_scenes(folder: Path) -> list[Path]:
     return scenes
 
 
-def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: str | None = None,
-                 layers: bool = False):
+def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: str | None = None, layers: bool = False):
     """Render one stage scene to out/<name>.exr + .png (with ``layers``: the EXR holds the image
     split by effect too); returns (image, stats)."""
     image, stats = render_file(scene, size=size, variant=variant, layers=layers)
@@ -40,8 +39,9 @@ def render_stage(scene: Path, out: Path, *, size: str | None = None, variant: st
     return image, stats
 
 
-def render_all(folder: Path, out: Path, *, size: str | None = None, variant: str | None = None,
-               layers: bool = False, echo=print) -> Path:
+def render_all(
+    folder: Path, out: Path, *, size: str | None = None, variant: str | None = None, layers: bool = False, echo=print
+) -> Path:
     """Render every stage scene in ``folder`` into ``out`` and write out/stages.png: a grid of
     the stages, each titled, or with ``layers`` one row per stage, its image and its layers."""
     out.mkdir(parents=True, exist_ok=True)
@@ -50,7 +50,9 @@ def render_all(folder: Path, out: Path, *, size: str | None = None, variant: str
         image, stats = render_stage(scene, out, size=size, variant=variant, layers=layers)
         echo(f"{scene.stem}: {stats.line()}")
         title = f"{scene.stem}: {stage_title(scene)}"
-        rows.append(layer_tiles(image, stats.channels, title) if layers else [(colour_of(image, stats.channels), title)])
+        rows.append(
+            layer_tiles(image, stats.channels, title) if layers else [(colour_of(image, stats.channels), title)]
+        )
     sheet = out / "stages.png"
     write_sheet(sheet, rows, columns=None if layers else 4)
     return sheet

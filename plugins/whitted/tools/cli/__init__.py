@@ -67,8 +67,7 @@ def synopsis() -> list[str]:
     import argparse
     import re
 
-    subparsers = next(action for action in parser()._actions
-                      if isinstance(action, argparse._SubParsersAction))
+    subparsers = next(action for action in parser()._actions if isinstance(action, argparse._SubParsersAction))
     lines = []
     for command in subparsers.choices.values():
         usage = " ".join(command.format_usage().removeprefix("usage: ").replace(" [-h]", "").split())

@@ -12,17 +12,19 @@ from .running import done, require
 
 def add_parser(commands, name: str, summary: str) -> argparse.ArgumentParser:
     compare = commands.add_parser(
-        name, help=summary,
+        name,
+        help=summary,
         description="Compare two images of one size, each a linear EXR or an 8-bit sRGB PNG (decoded "
-                    "to linear): A is the reference, B the test.")
+        "to linear): A is the reference, B the test.",
+    )
     compare.add_argument("a", metavar="A", help="reference image (.exr or .png)")
     compare.add_argument("b", metavar="B", help="image to compare with it (.exr or .png)")
     compare.add_argument("--json", action="store_true", help="print the metrics as JSON")
     compare.add_argument("--map", metavar="OUT.png", help="write the per-pixel FLIP error as a heat-map PNG")
-    compare.add_argument("--max-flip", type=float, metavar="X",
-                         help="exit status 1 when the mean FLIP error exceeds X")
-    compare.add_argument("--max-de", type=float, metavar="X",
-                         help="exit status 1 when the mean CIEDE2000 difference exceeds X")
+    compare.add_argument("--max-flip", type=float, metavar="X", help="exit status 1 when the mean FLIP error exceeds X")
+    compare.add_argument(
+        "--max-de", type=float, metavar="X", help="exit status 1 when the mean CIEDE2000 difference exceeds X"
+    )
     return compare
 
 
@@ -43,13 +45,18 @@ def run(args) -> int:
     require("flip_evaluator", "colour")
     from ..compare import LABELS, METRICS, check_map_path, compare_files, format_value, write_heat_map
 
-    limits = {"flip_mean": ("--max-flip", _limit(args.max_flip, "--max-flip")),
-              "de2000_mean": ("--max-de", _limit(args.max_de, "--max-de"))}
+    limits = {
+        "flip_mean": ("--max-flip", _limit(args.max_flip, "--max-flip")),
+        "de2000_mean": ("--max-de", _limit(args.max_de, "--max-de")),
+    }
     map_path = check_map_path(args.map) if args.map else None
     result, a, b = compare_files(args.a, args.b, with_images=True)
     metrics = {key: result[key] for key in METRICS}
-    exceeded = [f"{key} {metrics[key]:.6g} > {option} {limit:g}"
-                for key, (option, limit) in limits.items() if limit is not None and metrics[key] > limit]
+    exceeded = [
+        f"{key} {metrics[key]:.6g} > {option} {limit:g}"
+        for key, (option, limit) in limits.items()
+        if limit is not None and metrics[key] > limit
+    ]
     if metrics["nonfinite"] and any(limit is not None for _, limit in limits.values()):
         exceeded.append(f"nonfinite {metrics['nonfinite']}: NaN or infinite pixels")
     if map_path is not None:
@@ -57,8 +64,14 @@ def run(args) -> int:
     done()
 
     if args.json:
-        report = {"a": str(args.a), "b": str(args.b), "width": int(a.shape[1]), "height": int(a.shape[0]),
-                  **metrics, "exceeded": exceeded}
+        report = {
+            "a": str(args.a),
+            "b": str(args.b),
+            "width": int(a.shape[1]),
+            "height": int(a.shape[0]),
+            **metrics,
+            "exceeded": exceeded,
+        }
         if map_path is not None:
             report["map"] = str(map_path)
         print(json.dumps(report, indent=2))
@@ -74,4 +87,3 @@ def run(args) -> int:
         for line in exceeded:
             print(f"exceeded: {line}")
     return 1 if exceeded else 0
-

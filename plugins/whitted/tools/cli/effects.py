@@ -11,10 +11,12 @@ from .options import add_defines, add_variant, defines
 
 def add_parser(commands, name: str, summary: str) -> argparse.ArgumentParser:
     effects = commands.add_parser(
-        name, help=summary,
+        name,
+        help=summary,
         description="Print what the whitted integrator will simulate for each scene (the Effects "
-                    "record); for a scene whose integrator is a stock one, what whitted would "
-                    "simulate in Mitsuba's units (--integrator whitted:units=mitsuba).")
+        "record); for a scene whose integrator is a stock one, what whitted would "
+        "simulate in Mitsuba's units (--integrator whitted:units=mitsuba).",
+    )
     effects.add_argument("scenes", nargs="+", metavar="SCENE")
     add_defines(effects)
     effects.add_argument("--json", action="store_true", help="print the Effects record as JSON")
@@ -31,9 +33,9 @@ def run(args) -> int:
 
     start(args.variant)
     with held_interrupts():
-        import mitsuba as mi
-
         import whitted
+
+        import mitsuba as mi
 
         from ...plugin.classes import is_plugin
         from ...render.stock import plugin_name
@@ -46,8 +48,10 @@ def run(args) -> int:
         integrator = scene.integrator()
         note = ""
         if not is_plugin(integrator, "whitted"):
-            note = (f" (the scene's integrator is {plugin_name(integrator)}: what "
-                    f"--integrator whitted:units=mitsuba would simulate)")
+            note = (
+                f" (the scene's integrator is {plugin_name(integrator)}: what "
+                f"--integrator whitted:units=mitsuba would simulate)"
+            )
             integrator = mi.load_dict({"type": "whitted", "units": "mitsuba"}, parallel=False)
         try:
             effects = integrator.inspect(scene)
@@ -59,9 +63,10 @@ def run(args) -> int:
         print(json.dumps(next(iter(report.values())) if len(report) == 1 else report, indent=2))
         return 0
     for path, (effects, note, spp) in records.items():
-        print(f"{path}: {', '.join(effects.present()) or 'local shading only'} "
-              f"({effects.lights} light{'s' if effects.lights != 1 else ''}; supersampling "
-              f"{'on' if effects.supersampling else 'off'}, {spp} sample{'s' if spp != 1 else ''} "
-              f"per pixel){note}")
+        print(
+            f"{path}: {', '.join(effects.present()) or 'local shading only'} "
+            f"({effects.lights} light{'s' if effects.lights != 1 else ''}; supersampling "
+            f"{'on' if effects.supersampling else 'off'}, {spp} sample{'s' if spp != 1 else ''} "
+            f"per pixel){note}"
+        )
     return 0
-

@@ -56,8 +56,7 @@ def version_line() -> str:
         except PackageNotFoundError:
             return "not installed"
 
-    return (f"whitted {whitted.__version__} (Mitsuba {installed('mitsuba')}, "
-            f"Dr.Jit {installed('drjit')})")
+    return f"whitted {whitted.__version__} (Mitsuba {installed('mitsuba')}, Dr.Jit {installed('drjit')})"
 
 
 def defines(pairs: list[str]) -> dict[str, str]:

@@ -39,8 +39,10 @@ def require(*modules: str) -> None:
             except ImportError:
                 missing.append(PACKAGES.get(module, module))
     if missing:
-        raise WhittedError(f"this command needs {', '.join(missing)}, which is not installed: "
-                           f"pip install {' '.join(missing)} (or reinstall whitted-mitsuba)")
+        raise WhittedError(
+            f"this command needs {', '.join(missing)}, which is not installed: "
+            f"pip install {' '.join(missing)} (or reinstall whitted-mitsuba)"
+        )
 
 
 shown: set[str] = set()  # the warnings this command has said (each is said once)

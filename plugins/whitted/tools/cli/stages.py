@@ -11,11 +11,14 @@ from .running import done
 
 def add_parser(commands, name: str, summary: str) -> argparse.ArgumentParser:
     stages = commands.add_parser(name, help=summary)
-    stages.add_argument("--scenes", metavar="DIR", help="folder of NN_name.xml stage scenes (default: the shipped stages)")
+    stages.add_argument(
+        "--scenes", metavar="DIR", help="folder of NN_name.xml stage scenes (default: the shipped stages)"
+    )
     stages.add_argument("--out", default="out", metavar="DIR", help="output folder (default out/)")
     stages.add_argument("--size", metavar="WxH", help="WIDTHxHEIGHT for every stage (default: each scene's)")
-    stages.add_argument("--layers", action="store_true",
-                        help="each stage split by effect too: one row per stage in the sheet")
+    stages.add_argument(
+        "--layers", action="store_true", help="each stage split by effect too: one row per stage in the sheet"
+    )
     add_variant(stages)
     return stages
 
@@ -35,9 +38,9 @@ def run(args) -> int:
         from ..stages import render_all
 
     out = make_folder(args.out)
-    sheet = render_all(Path(args.scenes) if args.scenes else stages(), out, size=args.size,
-                       variant=args.variant, layers=args.layers)
+    sheet = render_all(
+        Path(args.scenes) if args.scenes else stages(), out, size=args.size, variant=args.variant, layers=args.layers
+    )
     done()
     print(f"wrote {sheet}")
     return 0
-

@@ -38,15 +38,16 @@ RECURSE_FACTOR = 10  # the recursive series' second-level threshold: 10 T
 @dataclass
 class Setting:
     """One configuration of the knobs."""
+
     n: int
     max_depth: int
     min_weight: float
     width: int
     height: int
     adaptive: float | None = None  # threshold; None: uniform n x n
-    recurse: float | None = None   # adaptive's second-level threshold; None: one level
-    corners: int | None = None     # Whitted's corner scheme, this many levels (None: neighbours)
-    footprints: bool = False       # the footprint rule as well
+    recurse: float | None = None  # adaptive's second-level threshold; None: one level
+    corners: int | None = None  # Whitted's corner scheme, this many levels (None: neighbours)
+    footprints: bool = False  # the footprint rule as well
 
 
 def study_size(film: tuple[int, int], size: str | None) -> tuple[int, int]:
@@ -56,8 +57,10 @@ def study_size(film: tuple[int, int], size: str | None) -> tuple[int, int]:
     chosen = size_overrides(size)
     width, height = chosen["width"], chosen["height"]
     if abs(width * film[1] - height * film[0]) > max(film):  # within a pixel of the film's shape
-        raise WhittedError(f"--size {size}: the study keeps the scene's aspect ratio "
-                           f"{film[0]}:{film[1]} (the camera's field of view depends on it)")
+        raise WhittedError(
+            f"--size {size}: the study keeps the scene's aspect ratio "
+            f"{film[0]}:{film[1]} (the camera's field of view depends on it)"
+        )
     return width, height
 
 
@@ -67,28 +70,84 @@ def settings_of(base: Setting) -> list[tuple[str, float, Setting]]:
     for n in SWEEPS["aa"]:
         runs.append(("aa", n, Setting(n, base.max_depth, base.min_weight, base.width, base.height)))
     for threshold in SWEEPS["adaptive"]:
-        runs.append(("adaptive", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
-                                                    base.width, base.height, threshold)))
+        runs.append(
+            (
+                "adaptive",
+                threshold,
+                Setting(ADAPTIVE_N, base.max_depth, base.min_weight, base.width, base.height, threshold),
+            )
+        )
     for threshold in SWEEPS["recursive"]:
-        runs.append(("recursive", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
-                                                     base.width, base.height, threshold,
-                                                     RECURSE_FACTOR * threshold)))
+        runs.append(
+            (
+                "recursive",
+                threshold,
+                Setting(
+                    ADAPTIVE_N,
+                    base.max_depth,
+                    base.min_weight,
+                    base.width,
+                    base.height,
+                    threshold,
+                    RECURSE_FACTOR * threshold,
+                ),
+            )
+        )
     for threshold in SWEEPS["footprint"]:
-        runs.append(("footprint", threshold, Setting(ADAPTIVE_N, base.max_depth, base.min_weight,
-                                                     base.width, base.height, threshold,
-                                                     RECURSE_FACTOR * threshold, footprints=True)))
-    for knob, depth, footprints in (("corners 4x4", 2, False), ("corners 8x8", 3, False),
-                                    ("corners 8x8 + footprint", 3, True)):
+        runs.append(
+            (
+                "footprint",
+                threshold,
+                Setting(
+                    ADAPTIVE_N,
+                    base.max_depth,
+                    base.min_weight,
+                    base.width,
+                    base.height,
+                    threshold,
+                    RECURSE_FACTOR * threshold,
+                    footprints=True,
+                ),
+            )
+        )
+    for knob, depth, footprints in (
+        ("corners 4x4", 2, False),
+        ("corners 8x8", 3, False),
+        ("corners 8x8 + footprint", 3, True),
+    ):
         for threshold in SWEEPS[knob]:
-            runs.append((knob, threshold, Setting(2 ** depth, base.max_depth, base.min_weight,
-                                                  base.width, base.height, threshold,
-                                                  corners=depth, footprints=footprints)))
+            runs.append(
+                (
+                    knob,
+                    threshold,
+                    Setting(
+                        2**depth,
+                        base.max_depth,
+                        base.min_weight,
+                        base.width,
+                        base.height,
+                        threshold,
+                        corners=depth,
+                        footprints=footprints,
+                    ),
+                )
+            )
     for depth in SWEEPS["max_depth"]:
         runs.append(("max_depth", depth, Setting(base.n, depth, base.min_weight, base.width, base.height)))
     for weight in SWEEPS["min_weight"]:
         runs.append(("min_weight", weight, Setting(base.n, base.max_depth, weight, base.width, base.height)))
     for factor in SWEEPS["size"]:
-        runs.append(("size", factor, Setting(base.n, base.max_depth, base.min_weight,
-                                             max(1, round(base.width * factor)),
-                                             max(1, round(base.height * factor)))))
+        runs.append(
+            (
+                "size",
+                factor,
+                Setting(
+                    base.n,
+                    base.max_depth,
+                    base.min_weight,
+                    max(1, round(base.width * factor)),
+                    max(1, round(base.height * factor)),
+                ),
+            )
+        )
     return runs

@@ -32,14 +32,23 @@ class Run:
     rays: dict
     refined: int | None
     metrics: dict = field(default_factory=dict)  # empty for the cost-only runs
-    passes: list = field(default_factory=list)   # (rays, seconds) of each tracing kernel, warm
+    passes: list = field(default_factory=list)  # (rays, seconds) of each tracing kernel, warm
 
     def row(self) -> dict:
         s = self.setting
-        row = {"knob": self.knob, "value": self.value, "n": s.n, "max_depth": s.max_depth,
-               "min_weight": s.min_weight, "width": s.width, "height": s.height,
-               "refined": self.refined, "time_s": self.time_s, "compile_s": self.compile_s,
-               "rays": sum(self.rays.values())}
+        row = {
+            "knob": self.knob,
+            "value": self.value,
+            "n": s.n,
+            "max_depth": s.max_depth,
+            "min_weight": s.min_weight,
+            "width": s.width,
+            "height": s.height,
+            "refined": self.refined,
+            "time_s": self.time_s,
+            "compile_s": self.compile_s,
+            "rays": sum(self.rays.values()),
+        }
         row.update({key: self.metrics.get(key) for key in METRICS})
         row.update({f"rays_{kind}": self.rays.get(kind, 0) for kind in RAY_KINDS})
         row["passes"] = [list(p) for p in self.passes]
@@ -67,11 +76,17 @@ class TimedRenders:
                 sampled = render_uniform(self.scene, setting.n, width, height)
             elif setting.corners is not None:
                 rays = camera_rays_for(self.scene, width=width, height=height)
-                sampled = render_corners(rays, setting.adaptive, setting.corners, width, height,
-                                         setting.footprints)
+                sampled = render_corners(rays, setting.adaptive, setting.corners, width, height, setting.footprints)
             else:
-                sampled = render_adaptive(self.scene, setting.adaptive, setting.n, width, height,
-                                          setting.recurse, footprints=setting.footprints)
+                sampled = render_adaptive(
+                    self.scene,
+                    setting.adaptive,
+                    setting.n,
+                    width,
+                    height,
+                    setting.recurse,
+                    footprints=setting.footprints,
+                )
             seconds = time.perf_counter() - start
         self.passes = tracing_passes(history.kernels)
         refined = sampled.split_cells if setting.corners is not None else sampled.refined_pixels
@@ -81,8 +96,16 @@ class TimedRenders:
         """The first (compiling) render, then ``repeat`` warm ones; metrics against ``truth``."""
         image, first_s, compile_s, rays, refined = self.render(setting)
         warm = [self.render(setting)[1] for _ in range(repeat)]
-        run = Run(knob, value, setting, statistics.median(warm) if warm else first_s,
-                  compile_s, rays, refined, passes=self.passes)
+        run = Run(
+            knob,
+            value,
+            setting,
+            statistics.median(warm) if warm else first_s,
+            compile_s,
+            rays,
+            refined,
+            passes=self.passes,
+        )
         if truth is not None:
             run.metrics = error_metrics(truth, image)
         return run, image
@@ -93,14 +116,21 @@ TRACING_OPS = 1000  # a kernel this large traces rays (the others sum, compare, 
 
 def tracing_passes(kernels) -> list[tuple[int, float]]:
     """(lanes, execution seconds) of the kernels that traced rays, in launch order."""
-    return [(int(k["size"]), k.get("execution_time", 0.0) / 1000.0) for k in kernels
-            if str(k.get("type")).endswith("JIT") and k.get("operation_count", 0) > TRACING_OPS]
+    return [
+        (int(k["size"]), k.get("execution_time", 0.0) / 1000.0)
+        for k in kernels
+        if str(k.get("type")).endswith("JIT") and k.get("operation_count", 0) > TRACING_OPS
+    ]
 
 
 def metrics_row(metrics: dict) -> dict:
     """The study's four error columns from `whitted.tools.compare.compare_images`'s metrics."""
-    return {"flip": metrics["flip_mean"], "de2000_mean": metrics["de2000_mean"],
-            "de2000_p99": metrics["de2000_p99"], "rmse": metrics["rmse"]}
+    return {
+        "flip": metrics["flip_mean"],
+        "de2000_mean": metrics["de2000_mean"],
+        "de2000_p99": metrics["de2000_p99"],
+        "rmse": metrics["rmse"],
+    }
 
 
 def error_metrics(truth: np.ndarray, image: np.ndarray) -> dict:
@@ -120,6 +150,11 @@ def check_truth(scene_path, renders: TimedRenders, film: tuple[int, int], side: 
     ref_scene.integrator.min_weight = TRUTH["min_weight"]
     truth = reference.render_scene(ref_scene).image
     metrics = compare_images(truth, image)
-    return {"width": width, "height": height, "flip": metrics["flip_mean"],
-            "de2000_mean": metrics["de2000_mean"], "mean_abs": metrics["mean_abs"],
-            "max_abs": metrics["max_abs"]}
+    return {
+        "width": width,
+        "height": height,
+        "flip": metrics["flip_mean"],
+        "de2000_mean": metrics["de2000_mean"],
+        "mean_abs": metrics["mean_abs"],
+        "max_abs": metrics["max_abs"],
+    }

@@ -17,10 +17,20 @@ from .report import write_files
 from .runs import Run, TimedRenders, check_truth, metrics_row
 
 
-def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/study"), repeat: int = 3,
-              variant: str | None = None, check: bool = True, check_side: int = CHECK_SIDE,
-              progress=None, show_progress: bool = True, physical_spp: int = PHYSICAL_SPP,
-              physical: str | None = None) -> dict:
+def run_study(
+    scene_path,
+    *,
+    size: str | None = None,
+    out: Path = Path("out/study"),
+    repeat: int = 3,
+    variant: str | None = None,
+    check: bool = True,
+    check_side: int = CHECK_SIDE,
+    progress=None,
+    show_progress: bool = True,
+    physical_spp: int = PHYSICAL_SPP,
+    physical: str | None = None,
+) -> dict:
     """The whole study: returns {"scene", "variant", "truth", "check", "runs"} and writes the files.
 
     ``physical_spp``: samples per pixel of the physical model's row (`whitted.tools.physical.study_row`,
@@ -37,8 +47,13 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     output_paths(out / "study.exr")  # the folder is writable: fail now, not after the sweep
-    base = Setting(max(1, math.isqrt(int(sensor.sampler().sample_count()))),
-                   renders.integrator.max_depth, renders.integrator.min_weight, width, height)
+    base = Setting(
+        max(1, math.isqrt(int(sensor.sampler().sample_count()))),
+        renders.integrator.max_depth,
+        renders.integrator.min_weight,
+        width,
+        height,
+    )
     plan = settings_of(base)
     has_light = any(emitter.class_name() == "PointLight" for emitter in scene.emitters())
     physical_spp = physical_spp if has_light else 0  # the physical row needs a point light
@@ -64,14 +79,30 @@ def run_study(scene_path, *, size: str | None = None, out: Path = Path("out/stud
         if physical_spp > 0:
             bar.show(f"{physical or 'volpath'} at {physical_spp} spp")
             row = study_row(scene, width, height, physical_spp, physical)
-            runs.append(Run("physical", physical_spp, Setting(physical_spp, -1, 0.0, width, height),
-                            row["time_s"], row["compile_s"], row["rays"], None,
-                            metrics_row(row["metrics"])))
+            runs.append(
+                Run(
+                    "physical",
+                    physical_spp,
+                    Setting(physical_spp, -1, 0.0, width, height),
+                    row["time_s"],
+                    row["compile_s"],
+                    row["rays"],
+                    None,
+                    metrics_row(row["metrics"]),
+                )
+            )
             bar.step(f"{physical or 'volpath'} at {physical_spp} spp")
 
-    report = {"scene": str(scene_path), "variant": chosen, "width": width, "height": height,
-              "repeat": repeat, "base": base.__dict__,
-              "truth": {**TRUTH, "time_s": truth_s, "rays": sum(truth_rays.values())},
-              "check": checked, "runs": [run.row() for run in runs]}
+    report = {
+        "scene": str(scene_path),
+        "variant": chosen,
+        "width": width,
+        "height": height,
+        "repeat": repeat,
+        "base": base.__dict__,
+        "truth": {**TRUTH, "time_s": truth_s, "rays": sum(truth_rays.values())},
+        "check": checked,
+        "runs": [run.row() for run in runs],
+    }
     write_files(report, out)
     return report
