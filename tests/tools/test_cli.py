@@ -8,15 +8,13 @@ import io
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, SCENES, pyproject, scene_xml, whitted_cli, write_scene
+from conftest import ROOT, SCENES, pyproject, whitted_cli
 
 STAGE = SCENES / "stages" / "04_shadows.xml"
-
 
 
 def last_line(result) -> str:
@@ -25,8 +23,9 @@ def last_line(result) -> str:
 
 
 def test_define_sets_any_default_of_the_scene(tmp_path):
-    result = whitted_cli("render", STAGE, "-D", "width=20", "-D", "height=10", "-D", "spp=4",
-                     "-o", tmp_path / "d.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render", STAGE, "-D", "width=20", "-D", "height=10", "-D", "spp=4", "-o", tmp_path / "d.exr", cwd=tmp_path
+    )
     assert last_line(result).startswith("20x10, 4 spp")
 
 
@@ -54,8 +53,12 @@ def test_several_scenes_in_one_call_each_to_its_own_file(tmp_path):
     scenes = [SCENES / "stages" / "02_diffuse.xml", SCENES / "stages" / "03_specular.xml"]
     result = whitted_cli("render", *scenes, "--size", "8x8", "-o", out, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["02_diffuse.exr", "02_diffuse.png",
-                                                     "03_specular.exr", "03_specular.png"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "02_diffuse.exr",
+        "02_diffuse.png",
+        "03_specular.exr",
+        "03_specular.png",
+    ]
     assert result.stdout.count("8x8, 1 spp") == 2
     refused = whitted_cli("render", *scenes, "-o", tmp_path / "one.exr", cwd=tmp_path)
     assert refused.returncode == 2 and "names an existing folder" in refused.stderr
@@ -105,17 +108,21 @@ def test_exr_header_says_what_made_the_image(tmp_path):
     assert result.returncode == 0, result.stderr
     header = read_exr_header(tmp_path / "m.exr")
     assert header["whitted:scene"] == str(STAGE.resolve())
-    assert header["whitted:integrator"] == "whitted" and "Whitted[max_depth=6" in header["whitted:integrator_parameters"]
+    assert (
+        header["whitted:integrator"] == "whitted" and "Whitted[max_depth=6" in header["whitted:integrator_parameters"]
+    )
     assert header["whitted:spp"] == "1" and header["whitted:variant"] in ("llvm_ad_rgb", "cuda_ad_rgb")
     assert "mitsuba 3." in header["whitted:versions"] and float(header["whitted:render_seconds"]) > 0
     assert header["software"].startswith("whitted-mitsuba")
-    path_run = whitted_cli("render", STAGE, "--size", "8x8", "--integrator", "path:max_depth=3",
-                       "-o", tmp_path / "p.exr", cwd=tmp_path)
+    path_run = whitted_cli(
+        "render", STAGE, "--size", "8x8", "--integrator", "path:max_depth=3", "-o", tmp_path / "p.exr", cwd=tmp_path
+    )
     assert path_run.returncode == 0, path_run.stderr
     assert read_exr_header(tmp_path / "p.exr")["whitted:integrator"] == "path"
 
 
 # ---- Progress ------------------------------------------------------------------------------------
+
 
 class Terminal(io.StringIO):
     def isatty(self):
@@ -157,6 +164,7 @@ def test_progress_on_a_terminal_is_a_bar():
 
 # ---- Run-time packages ---------------------------------------------------------------------------
 
+
 def third_party_imports() -> set[str]:
     """Top-level modules imported anywhere in the package, outside the standard library."""
     found = set()
@@ -171,12 +179,20 @@ def third_party_imports() -> set[str]:
 
 def test_every_package_the_commands_import_is_a_run_time_dependency():
     """What a command needs at run time is in [project] dependencies, not in an extra."""
-    from importlib.metadata import packages_distributions
+    from importlib.metadata import distributions as installed
 
     project = pyproject()["project"]
-    declared = {requirement.split(">")[0].split("=")[0].split("<")[0].strip().lower()
-                for requirement in project["dependencies"]}
-    distributions = packages_distributions()
+    declared = {
+        requirement.split(">")[0].split("=")[0].split("<")[0].strip().lower() for requirement in project["dependencies"]
+    }
+    # {top-level module: the distributions whose files hold it}, from their records (Python 3.10's
+    # packages_distributions reads only top_level.txt, which colour-science does not ship)
+    distributions: dict[str, list[str]] = {}
+    for distribution in installed():
+        for file in distribution.files or []:
+            top = file.parts[0].removesuffix(".py")
+            if not top.endswith((".dist-info", ".data")) and top != "..":
+                distributions.setdefault(top, []).append(distribution.metadata["Name"])
     for module in sorted(third_party_imports()):
         names = {name.lower() for name in distributions.get(module, [module])}
         assert names & declared, f"'{module}' ({', '.join(names)}) is imported but not a run-time dependency"
@@ -197,8 +213,11 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
     """As without flip-evaluator installed: exit 2, one line naming it, no output folder."""
     (tmp_path / "sitecustomize.py").write_text(HIDE)
     env = {"PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    args = (["compare", "a.exr", "b.exr"] if command == "compare"
-            else ["study", STAGE, "--size", "8x8", "--out", tmp_path / "study"])
+    args = (
+        ["compare", "a.exr", "b.exr"]
+        if command == "compare"
+        else ["study", STAGE, "--size", "8x8", "--out", tmp_path / "study"]
+    )
     result = whitted_cli(*args, cwd=tmp_path, env=env)
     assert result.returncode == 2, result.stderr
     lines = result.stderr.strip().splitlines()
@@ -207,6 +226,7 @@ def test_a_missing_package_is_one_line_before_any_work(command, tmp_path):
 
 
 # ---- Large renders -------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("crop_windows", [False, True], ids=["camera rays", "crop windows"])
 def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_windows):
@@ -229,8 +249,9 @@ def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_w
 
         assert strips_module.at_sub_cell_centres(load_file(SCENES / "brief.xml").sensors()[0], 4)
     lines = []
-    strips, strip_stats = render.render_file(SCENES / "brief.xml", size="40x30",
-                                             progress=lambda line, **_: lines.append(line))
+    strips, strip_stats = render.render_file(
+        SCENES / "brief.xml", size="40x30", progress=lambda line, **_: lines.append(line)
+    )
     assert [line for line in lines if line.startswith("strip")][-1] == "strip 5 of 5"
     difference = np.abs(one - strips).max(axis=-1)
     assert difference.max() <= 1e-3 and np.mean(difference <= 1e-6) >= 0.85
@@ -240,8 +261,18 @@ def test_a_render_in_strips_is_the_render_in_one_piece(llvm, monkeypatch, crop_w
 
 
 def test_a_render_that_cannot_fit_in_memory_is_refused_before_rendering(tmp_path):
-    result = whitted_cli("render", STAGE, "--size", "4096x4096", "--aa", "4", "-o", tmp_path / "big.exr",
-                     cwd=tmp_path, env={"WHITTED_FAKE_AVAILABLE_MEMORY": str(1 << 30)})
+    result = whitted_cli(
+        "render",
+        STAGE,
+        "--size",
+        "4096x4096",
+        "--aa",
+        "4",
+        "-o",
+        tmp_path / "big.exr",
+        cwd=tmp_path,
+        env={"WHITTED_FAKE_AVAILABLE_MEMORY": str(1 << 30)},
+    )
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "needs about" in lines[0] and "GB are available" in lines[0]
@@ -253,11 +284,10 @@ def test_specialising_changes_the_kernel_not_the_image(llvm):
     Effects save): the same image, bit for bit, from a larger kernel. (Not much larger here:
     Dr.Jit folds what a literal answer of the material switches off, such as the mirror branch
     of a scene whose every reflectivity is 0; the sections it cannot fold stay.)"""
-    import drjit as dr
-    import mitsuba as mi
-
     from whitted import load_file
     from whitted.render.timing import kernel_history
+
+    import mitsuba as mi
 
     images, ops = [], []
     for specialize in (True, False):
@@ -297,8 +327,7 @@ def test_a_reader_that_goes_away_ends_the_command_quietly(tmp_path, buffered):
         env["PYTHONUNBUFFERED"] = "1"
     # `true` exits at once, long before Python has started: every write finds the pipe closed.
     command = f"{sys.executable} -m whitted compare a.exr b.exr | true; echo status ${{PIPESTATUS[0]}} >&2"
-    result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, cwd=tmp_path,
-                            env=env, timeout=300)
+    result = subprocess.run(["bash", "-c", command], capture_output=True, text=True, cwd=tmp_path, env=env, timeout=300)
     assert "Traceback" not in result.stderr and "Exception ignored" not in result.stderr, result.stderr
     assert result.stderr.strip().splitlines()[-1] == "status 141"
 
@@ -307,15 +336,16 @@ def test_ctrl_c_inside_a_drjit_loop_is_an_interruption_not_a_failure(llvm, monke
     """Where Python code runs inside a Dr.Jit loop (a scalar variant's loop body), Ctrl-C comes
     out of the loop as a RuntimeError whose cause is the KeyboardInterrupt: it must end the
     render as an interruption (exit 130), not as "rendering failed" (exit 2)."""
-    import drjit as dr
-    import mitsuba as mi
-
     import whitted.render as render
     import whitted.render.strategies as strategies
+
+    import drjit as dr
+    import mitsuba as mi
 
     def interrupted(*args, **kwargs):
         def body(i):
             raise KeyboardInterrupt
+
         dr.while_loop((mi.UInt32(0),), lambda i: i < 3, body, mode="evaluated")
 
     monkeypatch.setattr(strategies, "render_in_strips", interrupted)
@@ -324,6 +354,7 @@ def test_ctrl_c_inside_a_drjit_loop_is_an_interruption_not_a_failure(llvm, monke
 
 
 # ---- AOVs: every channel to the EXR, RGB to the PNG ------------------------------------------------
+
 
 def exr_channel_names(path) -> set[str]:
     import OpenEXR
@@ -343,8 +374,19 @@ def test_an_aov_render_writes_every_aov_channel_and_no_png_where_there_is_no_rgb
     """Before: write_png failed ("Cannot handle this data type"), and a comma could not be given.
     The depth AOV is a distance, the normals have length 1 where the pixel's one ray hits."""
     (tmp_path / "x.png").write_bytes(b"an older png of another image")
-    result = whitted_cli("render", SCENES / "brief.xml", "--size", "12x12", "--spp", "1",
-                     "--integrator", "aov:aovs=dd.y:depth,nn:sh_normal", "-o", tmp_path / "x.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render",
+        SCENES / "brief.xml",
+        "--size",
+        "12x12",
+        "--spp",
+        "1",
+        "--integrator",
+        "aov:aovs=dd.y:depth,nn:sh_normal",
+        "-o",
+        tmp_path / "x.exr",
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     assert exr_channel_names(tmp_path / "x.exr") == {"dd.y.T", "nn.X", "nn.Y", "nn.Z"}
     assert not (tmp_path / "x.png").exists()  # the old one belonged to another image
@@ -360,8 +402,10 @@ def test_an_aov_integrator_with_a_nested_one_writes_rgb_to_the_png_and_every_cha
     brief = (SCENES / "brief.xml").read_text().replace('"textures/', f'"{SCENES}/textures/')
     start = brief.index("<integrator")
     end = brief.index("</integrator>") + len("</integrator>")
-    scene.write_text(brief[:start] + '<integrator type="aov"><string name="aovs" value="dd.y:depth,nn:sh_normal"/>'
-                     '<integrator type="direct" name="colour"/></integrator>' + brief[end:])
+    scene.write_text(
+        brief[:start] + '<integrator type="aov"><string name="aovs" value="dd.y:depth,nn:sh_normal"/>'
+        '<integrator type="direct" name="colour"/></integrator>' + brief[end:]
+    )
     result = whitted_cli("render", scene, "--size", "12x12", "-o", tmp_path / "a.exr", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert exr_channel_names(tmp_path / "a.exr") == {"R", "G", "B", "dd.y.T", "nn.X", "nn.Y", "nn.Z"}
@@ -382,11 +426,21 @@ def read_png(path):
 
 # ---- The brief's light under a stock integrator ----------------------------------------------------
 
+
 def test_a_stock_integrator_on_the_briefs_point_light_says_why_it_is_dark(tmp_path):
     from whitted.images.exr import read_exr
 
-    result = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
-                     "-o", tmp_path / "p.exr", cwd=tmp_path)
+    result = whitted_cli(
+        "render",
+        SCENES / "brief.xml",
+        "--size",
+        "16x16",
+        "--integrator",
+        "path",
+        "-o",
+        tmp_path / "p.exr",
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     warning = result.stderr.strip().splitlines()
     assert len(warning) == 1 and warning[0].startswith("whitted: warning: ")
@@ -401,8 +455,18 @@ def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(
     from whitted.images.exr import read_exr, read_exr_header
 
     brief = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "-o", tmp_path / "w.exr", cwd=tmp_path)
-    path = whitted_cli("render", SCENES / "brief.xml", "--size", "16x16", "--integrator", "path",
-                   "--physical-light", "-o", tmp_path / "p.exr", cwd=tmp_path)
+    path = whitted_cli(
+        "render",
+        SCENES / "brief.xml",
+        "--size",
+        "16x16",
+        "--integrator",
+        "path",
+        "--physical-light",
+        "-o",
+        tmp_path / "p.exr",
+        cwd=tmp_path,
+    )
     assert brief.returncode == path.returncode == 0, brief.stderr + path.stderr
     assert path.stderr == ""
     ratio = read_exr(tmp_path / "p.exr").mean() / read_exr(tmp_path / "w.exr").mean()
@@ -411,16 +475,28 @@ def test_physical_light_renders_the_brief_under_path_about_as_bright_as_whitted(
 
 
 def test_physical_light_is_refused_where_there_is_no_brief_light_to_scale(tmp_path):
-    no_integrator = whitted_cli("render", STAGE, "--size", "8x8", "--physical-light", "-o", tmp_path / "a.exr",
-                            cwd=tmp_path)
+    no_integrator = whitted_cli(
+        "render", STAGE, "--size", "8x8", "--physical-light", "-o", tmp_path / "a.exr", cwd=tmp_path
+    )
     assert no_integrator.returncode == 2 and "--integrator" in no_integrator.stderr
-    mitsuba_units = whitted_cli("render", SCENES / "mitsuba" / "cornell_box.xml", "--size", "8x8", "--integrator",
-                            "path", "--physical-light", "-o", tmp_path / "b.exr", cwd=tmp_path)
+    mitsuba_units = whitted_cli(
+        "render",
+        SCENES / "mitsuba" / "cornell_box.xml",
+        "--size",
+        "8x8",
+        "--integrator",
+        "path",
+        "--physical-light",
+        "-o",
+        tmp_path / "b.exr",
+        cwd=tmp_path,
+    )
     assert mitsuba_units.returncode == 2 and "none to scale" in mitsuba_units.stderr
     assert not list(tmp_path.iterdir())
 
 
 # ---- Options against -D ----------------------------------------------------------------------------
+
 
 def test_a_define_and_an_option_that_agree_render(tmp_path):
     result = whitted_cli("render", STAGE, "-D", "width=12", "--size", "12x6", "-o", tmp_path / "a.exr", cwd=tmp_path)
@@ -436,12 +512,16 @@ def test_the_help_says_that_a_define_may_not_contradict_an_option(tmp_path):
 
 # ---- argparse's errors, in one line ----------------------------------------------------------------
 
-@pytest.mark.parametrize("args, words", [
-    (["render"], ["render:", "SCENE"]),
-    (["render", "x.xml", "--spp", "many"], ["--spp", "invalid int value: 'many'"]),
-    (["rendr", "x.xml"], ["invalid choice: 'rendr'"]),
-    ([], ["required: command"]),
-])
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["render"], ["render:", "SCENE"]),
+        (["render", "x.xml", "--spp", "many"], ["--spp", "invalid int value: 'many'"]),
+        (["rendr", "x.xml"], ["invalid choice: 'rendr'"]),
+        ([], ["required: command"]),
+    ],
+)
 def test_a_mistake_in_the_options_is_one_line_and_exit_2(args, words, tmp_path):
     result = whitted_cli(*args, cwd=tmp_path)
     assert result.returncode == 2
@@ -458,6 +538,7 @@ def test_help_is_still_the_full_usage(tmp_path):
 
 
 # ---- effects ---------------------------------------------------------------------------------------
+
 
 def test_effects_takes_several_scenes_and_says_the_supersampling(tmp_path):
     result = whitted_cli("effects", SCENES / "brief.xml", STAGE, cwd=tmp_path)
@@ -504,14 +585,22 @@ def test_a_stage_script_renders_its_stage_as_whitted_render_does(tmp_path):
     """scripts/stage_NN_name.py: the stage's own description, then whitted render's lines and
     files; a mistake is one line and exit 2, as with the command."""
     script = ROOT / "scripts" / "stage_04_shadows.py"
-    result = subprocess.run([sys.executable, str(script), "--size", "8x8", "--out", str(tmp_path)],
-                            capture_output=True, text=True, cwd=tmp_path)
+    result = subprocess.run(
+        [sys.executable, str(script), "--size", "8x8", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert result.returncode == 0, result.stderr
     first, *rest = result.stdout.splitlines()
     assert first == "04_shadows: hard shadows: a shadow ray toward the light from every hit"
     assert (tmp_path / "04_shadows.exr").is_file() and (tmp_path / "04_shadows.png").is_file()
     assert rest[-1].startswith("8x8, 1 spp")
-    wrong = subprocess.run([sys.executable, str(script), "--size", "0x8", "--out", str(tmp_path / "x")],
-                           capture_output=True, text=True, cwd=tmp_path)
+    wrong = subprocess.run(
+        [sys.executable, str(script), "--size", "0x8", "--out", str(tmp_path / "x")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert wrong.returncode == 2 and len(wrong.stderr.strip().splitlines()) == 1, wrong.stderr
     assert wrong.stderr.startswith("whitted: error: --size '0x8'") and not (tmp_path / "x").exists()
