@@ -5,7 +5,7 @@
 Each process loads shipped scenes (chosen by a seeded random generator) with
 ``mi.load_file(..., parallel=True)`` (or ``parallel=False`` with --serial) and counts the loads
 that fail; the failures' first lines are printed. It prints figures and asserts nothing: the
-failure it looks for is rare (see README, "From Python"), so a test could not tell.
+failure it looks for is rare (see docs/python.md, "Errors, parameters and the loader"), so a test could not tell.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ runs without them; the layers are folders (README's layout): the plugins (`bsdfs
 (`sampling`), one render (`render`), image files and colour (`images`), the reference
 (`reference`) and the commands (`tools`); `errors`, `raykinds` and `interrupts` are words every
 layer shares. `libllvm` runs first: it points Dr.Jit at the libLLVM installed with whitted, which
-only works before drjit is imported (import whitted before mitsuba; README's set-up says more).
+only works before drjit is imported (import whitted before mitsuba; docs/install.md says more).
 """
 
 __version__ = "0.1.0"

@@ -39,7 +39,7 @@ def encode_exr(path: str | os.PathLike, rgb: np.ndarray, metadata: dict[str, str
     """Write a linear image (H, W, C) as a float32 EXR file (ZIP, lossless), ``channels`` its
     channels' names (default RGB or RGBA), ``metadata`` as string header attributes. The encoder
     may compress its blocks on every core the process may use (ZIP is most of a render's file
-    time: README's performance section has the figures)."""
+    time: docs/performance.md has the figures)."""
     import OpenEXR
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)

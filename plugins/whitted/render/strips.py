@@ -5,7 +5,7 @@ one float32 image. A strip is a film crop window, except where the whitted integ
 n x n samples at the sub-cell centres through a box filter (the scenes' own set-up) in an rgb
 variant: a crop window's offset is a constant of Mitsuba's kernel, so every strip would compile
 its own, while `whitted.sampling.camera_rays`'s rays, the same rays with the pixels as data,
-serve every strip with one kernel (README's performance section has what that saves). Scalar
+serve every strip with one kernel (docs/performance.md has what that saves). Scalar
 variants render in one piece: they trace a sample at a time, block by block, and hold no
 wavefront.
 """

@@ -21,7 +21,7 @@ none (one ray per pixel).
    (``footprints``) refines.
 
 Every pass casts its rays through one `whitted.sampling.camera_rays.CameraRays`; both levels'
-masks are one function, `differs_from_a_neighbour`. What each costs is in README's study.
+masks are one function, `differs_from_a_neighbour`. What each costs is in docs/accuracy.md.
 """
 
 from __future__ import annotations

@@ -135,7 +135,7 @@ def compare_models(
 
 
 def figure(results: dict, path) -> None:
-    """The README's picture: brief | whitted (1/d^2 light) | path | FLIP heat map, titled."""
+    """docs/whitted_vs_path.png (docs/mitsuba_scenes.md): brief | whitted (1/d^2 light) | path | FLIP heat map, titled."""
     import matplotlib
 
     matplotlib.use("Agg")  # (before pyplot is imported: no screen here)
