@@ -214,6 +214,7 @@ def test_stages_interrupted_after_the_commit_writes_every_stage_and_the_sheet(tm
 
 SIGINT_AFTER_RENDER = """
 import os, signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as Python starts where SIGINT is not ignored
 import mitsuba as mi
 import whitted
 whitted.register("llvm_ad_rgb")
@@ -244,7 +245,16 @@ def test_a_sigint_after_a_whitted_render_in_python_raises_keyboard_interrupt(tmp
     assert result.stdout.strip() == "KeyboardInterrupt"
 
 
-def test_a_held_interrupt_is_raised_when_the_block_ends():
+@pytest.fixture
+def python_sigint():
+    """SIGINT handled by Python's default handler for the test, as in a process started from a
+    terminal (one started in the background by a script inherits SIGINT ignored); put back after."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_a_held_interrupt_is_raised_when_the_block_ends(python_sigint):
     """`held_interrupts` in Python: the SIGINT inside the block is raised at its end, not in it."""
     from whitted.interrupts import held_interrupts
 
