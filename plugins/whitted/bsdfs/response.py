@@ -61,8 +61,9 @@ import drjit as dr
 import mitsuba as mi
 
 from ..plugin.classes import is_plugin
+from ..scene.integrator_parameters import UNITS
 
-BRIEF, MITSUBA = "brief", "mitsuba"  # the integrator's units
+BRIEF, MITSUBA = UNITS  # the integrator's units
 SMOOTH = mi.BSDFFlags.Diffuse | mi.BSDFFlags.Glossy  # the lobes of a local term
 
 

@@ -185,16 +185,15 @@ from ..bsdfs.response import (
     response_of,
     shadow_filter_of,
 )
-from ..interrupts import moment
+from ..interrupts import moment, python_sigint_handler_back
 from ..layers import LAYERS
 from ..plugin import footprint, params
 from ..raykinds import RAY_KINDS, RayKind
+from ..scene.integrator_parameters import PARAMETERS, Parameter
 from .effects import DELTA_LIGHT, effects_of, everything
 from .recording import floats
 
-MAX_DEPTH = 32  # surface interactions along a branch
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
-MAX_EMITTER_SAMPLES = 1024
 RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 epsilons
 SHADOW_EPSILON = 10 * RAY_EPSILON  # a shadow segment stops this fraction short of the light
 OFFSET_FLOOR = 1e-3  # of the scene's extent, in the spawned-ray offset
@@ -358,23 +357,24 @@ def resume(walk: TreeWalk, where) -> None:
     walk.kept -= one_if(where)
 
 
-def python_sigint_handler_back() -> None:
-    """Put Python's SIGINT handler back in place at the C level before a nested render call.
-
-    Mitsuba's ``Integrator.render`` binding replaces the SIGINT handler for the render and keeps
-    the one it replaced in a single static variable. A Python integrator's ``render`` runs inside
-    that binding and calls the base class's, the same binding again: the inner call saves
-    Mitsuba's own handler as the one to restore, and Python's is lost for good. After such a
-    render Ctrl-C was swallowed, or cancelled an integrator that no longer existed (a
-    segfault). With Python's handler reinstalled first, the inner call saves and restores it,
-    and so does the outer one; during the render Ctrl-C cancels it, as with a C++ integrator."""
-    import signal
-    import threading
-
-    if threading.current_thread() is threading.main_thread():
-        handler = signal.getsignal(signal.SIGINT)
-        if handler is not None:  # None: a handler not installed from Python, left as it is
-            signal.signal(signal.SIGINT, handler)
+def parameter_value(props, parameter: Parameter, units: str):
+    """The value of one parameter of the table (`whitted.scene.integrator_parameters`) in ``props``,
+    checked as its type and range say; its default where ``props`` has none."""
+    name, default = parameter.name, parameter.default_for(units)
+    if parameter.brief_only and units == MITSUBA and name in props:
+        params.fail("whitted", name, parameter.brief_only)
+    if parameter.type == "rgb":
+        return params.colour(props, "whitted", name, default)
+    if parameter.type == "boolean":
+        return params.boolean(props, "whitted", name, default)
+    if parameter.type == "string":
+        return params.choice(props, "whitted", name, default, parameter.choices)
+    value = params.number(props, "whitted", name, default, minimum=parameter.minimum, maximum=parameter.maximum)
+    if parameter.type == "integer":
+        if name in props and props.get(name) != int(value):
+            params.fail("whitted", name, "must be an integer")
+        return int(value)
+    return value
 
 
 def lights_of(scene, kind: str) -> list[int]:
@@ -392,30 +392,9 @@ def define():
 
         def __init__(self, props):
             super().__init__(props)
-            self.max_depth = int(params.number(props, "whitted", "max_depth", 6, minimum=1, maximum=MAX_DEPTH))
-            if "max_depth" in props and props.get("max_depth") != self.max_depth:
-                params.fail("whitted", "max_depth", "must be an integer")
-            self.units = params.choice(props, "whitted", "units", BRIEF, (BRIEF, MITSUBA))
-            self.emitter_samples = int(
-                params.number(props, "whitted", "emitter_samples", 1, minimum=1, maximum=MAX_EMITTER_SAMPLES)
-            )
-            if "emitter_samples" in props and props.get("emitter_samples") != self.emitter_samples:
-                params.fail("whitted", "emitter_samples", "must be an integer")
-            self.ambient = params.colour(props, "whitted", "ambient", 0.2 if self.units == BRIEF else 0.0)
-            if self.units == MITSUBA and "falloff" in props:
-                params.fail(
-                    "whitted",
-                    "falloff",
-                    "belongs to the brief's units; in Mitsuba's a point light's light falls off as 1/d^2 (drop it)",
-                )
-            self.falloff = params.choice(props, "whitted", "falloff", "none", ("none", "inverse_square"))
-            self.shadows = params.boolean(props, "whitted", "shadows", True)
-            self.shadow_mode = params.choice(props, "whitted", "shadow_mode", "tinted", ("tinted", "opaque"))
-            self.hide_emitters = params.boolean(props, "whitted", "hide_emitters", False)
-            self.background = params.colour(props, "whitted", "background", 0.0)
-            self.min_weight = params.number(props, "whitted", "min_weight", 0.0, minimum=0.0)
-            self.specialize = params.boolean(props, "whitted", "specialize", True)
-            self.layers = params.boolean(props, "whitted", "layers", False)
+            self.units = MITSUBA  # until the table's "units" is read (it comes before what depends on it)
+            for parameter in PARAMETERS:
+                setattr(self, parameter.name, parameter_value(props, parameter, self.units))
             params.reject_unknown(props, "whitted")
             # the ambient and background light as the variant's spectra (rgb: the colours)
             self._ambient = params.Upsampled(self.ambient, illuminant=True)
@@ -528,24 +507,14 @@ def define():
             Mitsuba's units (the brief's ``falloff`` is left out there)."""
             settings = {
                 "type": "whitted",
-                "max_depth": self.max_depth,
-                "units": self.units,
-                "emitter_samples": self.emitter_samples,
-                "ambient": mi.ScalarColor3f(self.ambient),
-                "falloff": self.falloff,
-                "shadows": self.shadows,
-                "shadow_mode": self.shadow_mode,
-                "hide_emitters": self.hide_emitters,
-                "background": mi.ScalarColor3f(self.background),
-                "min_weight": float(self.min_weight),
-                "specialize": self.specialize,
-                "layers": self.layers,
+                **{parameter.name: getattr(self, parameter.name) for parameter in PARAMETERS},
             }
             settings.update(changes)
-            for colour in ("ambient", "background"):
-                settings[colour] = mi.ScalarColor3f(settings[colour])
-            if settings["units"] == MITSUBA:
-                settings.pop("falloff")
+            for parameter in PARAMETERS:
+                if parameter.type == "rgb":
+                    settings[parameter.name] = mi.ScalarColor3f(settings[parameter.name])
+                elif parameter.brief_only and settings["units"] == MITSUBA:
+                    settings.pop(parameter.name)
             return settings
 
         def ray_counts(self) -> dict:
@@ -988,13 +957,11 @@ def define():
             """Nothing to expose: the Whitted parameters are not differentiable scene data."""
 
         def to_string(self):
-            return (
-                f"Whitted[max_depth={self.max_depth}, units={self.units}, "
-                f"emitter_samples={self.emitter_samples}, ambient={list(self.ambient)}, "
-                f"falloff={self.falloff}, shadows={self.shadows}, shadow_mode={self.shadow_mode}, "
-                f"hide_emitters={self.hide_emitters}, background={list(self.background)}, "
-                f"min_weight={self.min_weight}, layers={self.layers}]"
-            )
+            values = [
+                f"{p.name}={list(getattr(self, p.name)) if p.type == 'rgb' else getattr(self, p.name)}"
+                for p in PARAMETERS
+            ]
+            return f"Whitted[{', '.join(values)}]"
 
     return Whitted
 

@@ -22,9 +22,12 @@ import numpy as np
 from ..errors import WhittedError
 from ..images.textures import read_texture
 from ..scene import file as scenefile
+from ..scene.integrator_parameters import PARAMETERS
 from ..scene.shipped import resolve
 from .model import Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene, Shape
 from .textures import Bitmap, Checker3d, Constant, Planar, Spheremap
+
+INTEGRATOR_FIELDS = {field.name for field in dataclasses.fields(Integrator)}  # what the model keeps
 
 IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
     "vacuum": 1.0,
@@ -486,27 +489,36 @@ class Reader:
         params = Params(self, elem)
         if elem.get("type") != "whitted":
             self.fail(elem, "the reference only renders integrator type 'whitted'")
-        it = Integrator(
-            max_depth=params.integer("max_depth", 6, minimum=1, maximum=32),
-            ambient=params.rgb("ambient", 0.2),
-            falloff=params.string("falloff", "none", ("none", "inverse_square")),
-            units=params.string("units", "brief", ("brief", "mitsuba")),
-            shadows=params.boolean("shadows", True),
-            shadow_mode=params.string("shadow_mode", "tinted", ("tinted", "opaque")),
-            background=params.rgb("background", 0.0),
-            min_weight=params.float("min_weight", 0.0),
-        )
-        params.boolean("specialize", True)  # how the plugin compiles its kernel: the same image either way
-        params.integer("emitter_samples", 1, minimum=1)  # for sampled lights, which the reference refuses
-        params.boolean("hide_emitters", False)  # point lights are never seen: the same image either way
-        if it.min_weight < 0:
-            self.fail(elem, "parameter 'min_weight' must be >= 0")
+        # every parameter of the plugin's table is read (and checked); the model keeps those that
+        # change its image (specialize, emitter_samples, hide_emitters do not, here; layers it has not)
+        values = {}
+        for parameter in PARAMETERS:
+            values[parameter.name] = self.integrator_parameter(elem, params, parameter, values.get("units", "brief"))
+        if values["layers"]:
+            self.fail(elem, "the reference renders no layers: render them with the mitsuba engine")
+        it = Integrator(**{name: value for name, value in values.items() if name in INTEGRATOR_FIELDS})
         if it.units != "brief":
             self.fail(
                 elem, "the reference renders the brief's units only: render units 'mitsuba' with the mitsuba engine"
             )
         params.done()
         return it
+
+    def integrator_parameter(self, elem, params: Params, parameter, units: str):
+        """One parameter of the whitted integrator's table, read as its type and range say."""
+        default = parameter.default_for(units)
+        if parameter.type == "rgb":
+            return params.rgb(parameter.name, default)
+        if parameter.type == "boolean":
+            return params.boolean(parameter.name, default)
+        if parameter.type == "string":
+            return params.string(parameter.name, default, parameter.choices)
+        if parameter.type == "integer":
+            return params.integer(parameter.name, default, minimum=parameter.minimum, maximum=parameter.maximum)
+        value = params.float(parameter.name, default)
+        if parameter.minimum is not None and value < parameter.minimum:
+            self.fail(elem, f"parameter '{parameter.name}' must be >= {parameter.minimum:g}")
+        return value
 
     def sensor(self, elem):
         params = Params(self, elem)
