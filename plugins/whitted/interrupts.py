@@ -9,7 +9,8 @@ abort the process at exit), a C encoder writing a temporary on a thread of its o
 would be deleted under it and written again), the renames of a command's files
 (`whitted.images.atomic`). A SIGINT inside such a block is raised as KeyboardInterrupt when it
 ends. After `finished` (the command's files are in place) SIGINT is ignored: it comes too late to
-take them back, and the command ends as it would have. `moment` is where the tests interrupt.
+take them back, and the command ends as it would have. `python_sigint_handler_back` keeps
+Mitsuba's render binding from losing Python's handler. `moment` is where the tests interrupt.
 
 Standard library only: every layer uses it.
 """
@@ -107,6 +108,22 @@ def held_interrupts():
                 if replaced is None or replaced is signal.default_int_handler:
                     raise KeyboardInterrupt
                 replaced(signal.SIGINT, None)
+
+
+def python_sigint_handler_back() -> None:
+    """Put Python's SIGINT handler back in place at the C level before a nested render call.
+
+    Mitsuba's ``Integrator.render`` binding replaces the SIGINT handler for the render and keeps
+    the one it replaced in a single static variable. A Python integrator's ``render`` runs inside
+    that binding and calls the base class's, the same binding again: the inner call saves
+    Mitsuba's own handler as the one to restore, and Python's is lost for good. After such a
+    render Ctrl-C was swallowed, or cancelled an integrator that no longer existed (a
+    segfault). With Python's handler reinstalled first, the inner call saves and restores it,
+    and so does the outer one; during the render Ctrl-C cancels it, as with a C++ integrator."""
+    if threading.current_thread() is threading.main_thread():
+        handler = signal.getsignal(signal.SIGINT)
+        if handler is not None:  # None: a handler not installed from Python, left as it is
+            signal.signal(signal.SIGINT, handler)
 
 
 def interrupt_held() -> bool:
