@@ -353,6 +353,30 @@ def test_a_spectral_render_whose_wavelengths_are_the_same_in_every_pixel_is_warn
     assert [str(w.message) for w in caught if "wavelength" in str(w.message)]
 
 
+@pytest.mark.parametrize("variant", ["llvm_ad_spectral", "scalar_spectral"])
+def test_unjittered_samplers_are_told_apart_by_their_samples_not_their_string(variant):
+    """The warning asks the sampler's samples (Mitsuba exposes no jitter parameter): at the strata's
+    centres for stratified, multijitter and orthogonal with jitter off, nowhere else."""
+    import whitted
+    from whitted.integrators.effects import samples_at_stratum_centres
+
+    import mitsuba as mi
+
+    whitted.register(variant)
+    for sampler, jitter in [
+        ("stratified", False),
+        ("stratified", True),
+        ("multijitter", False),
+        ("multijitter", True),
+        ("orthogonal", False),
+        ("orthogonal", True),
+        ("independent", None),
+        ("ldsampler", None),
+    ]:
+        props = {"type": sampler, "sample_count": 49, **({"jitter": jitter} if jitter is not None else {})}
+        assert samples_at_stratum_centres(mi.load_dict(props)) is (jitter is False), (sampler, jitter)
+
+
 # ---- 4. An orthographic camera ------------------------------------------------------------------
 
 ORTHOGRAPHIC = """<scene version="3.0.0">

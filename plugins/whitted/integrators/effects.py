@@ -25,8 +25,10 @@ raises the refusal itself. ``except RuntimeError`` catches both.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
+import drjit as dr
 import mitsuba as mi
 
 from ..bsdfs.response import BRIEF, SMOOTH, holds_a_mask, is_ours, nested_bsdfs
@@ -262,3 +264,51 @@ def everything(found: Effects, *, shadows: bool = True, shadow_mode: str = "tint
         textures=True,
         supersampling=found.supersampling,
     )
+
+
+# ---- A spectral render's wavelengths --------------------------------------------------------------
+
+FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
+
+
+def fixed_wavelengths_warning(scene) -> str | None:
+    """The warning that a spectral render of ``scene`` shifts its colours, or None.
+
+    Mitsuba's SamplingIntegrator takes each camera ray's wavelengths from the sampler's next 1D
+    sample; unjittered (stratified, multijitter, orthogonal with jitter false: the brief's
+    scenes), that sample is one of the spp stratum centres in every pixel, so the whole image sees
+    the same few wavelengths and takes their colour cast (measured: stage 1's grey 0.6 floor
+    renders (0.52, 0.58, 0.95) at 4 spp; brief.xml is CIEDE2000 7.5 from its rgb render at 4 spp,
+    1.2 at 16, 0.6 at 64 -- as with jitter on, the difference of spectral rendering itself: no
+    warning from 64 spp on)."""
+    sensor = scene.sensors()[0] if scene.sensors() else None
+    if not mi.is_spectral or sensor is None:
+        return None
+    sampler = sensor.sampler()
+    spp = int(sampler.sample_count())
+    if spp >= FEW_WAVELENGTHS or not samples_at_stratum_centres(sampler):
+        return None
+    return (
+        f"a spectral render with the {sampler.class_name()}'s jitter off gives every pixel the same "
+        f"{spp} wavelength samples: its colours come out shifted (CIEDE2000 7.5 at 4 spp on brief.xml); "
+        f'give the sampler <boolean name="jitter" value="true"/>, or 64 spp or more'
+    )
+
+
+def samples_at_stratum_centres(sampler) -> bool:
+    """Whether the 1D samples of two pixels of ``sampler`` (a clone of it: the scene's is left
+    as it was) all sit at the centres of its spp strata, as an unjittered sampler's do. Mitsuba
+    exposes no sampler's ``jitter`` (``mi.traverse`` lists none), so the samples are asked."""
+    probe = sampler.clone()
+    spp = int(probe.sample_count())
+    if dr.is_jit_v(mi.Float):
+        probe.seed(0, 2 * spp)
+        values = [float(value) for value in dr.ravel(probe.next_1d())]
+    else:
+        values = []
+        for pixel in range(2):
+            probe.seed(pixel)
+            for _ in range(spp):
+                values.append(float(probe.next_1d()))
+                probe.advance()
+    return all(abs(value * spp - (math.floor(value * spp) + 0.5)) < 1e-4 for value in values)

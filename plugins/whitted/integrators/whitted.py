@@ -190,7 +190,7 @@ from ..layers import LAYERS
 from ..plugin import footprint, params
 from ..raykinds import RAY_KINDS, RayKind
 from ..scene.integrator_parameters import PARAMETERS, Parameter
-from .effects import DELTA_LIGHT, effects_of, everything
+from .effects import DELTA_LIGHT, effects_of, everything, fixed_wavelengths_warning
 from .recording import floats
 
 MAX_SHADOW_LAYERS = 16  # surfaces a tinted shadow ray may cross before the light counts as blocked
@@ -198,7 +198,6 @@ RAY_EPSILON = 8.940696716308594e-05  # Mitsuba's math::RayEpsilon: 1500 float32 
 SHADOW_EPSILON = 10 * RAY_EPSILON  # a shadow segment stops this fraction short of the light
 OFFSET_FLOOR = 1e-3  # of the scene's extent, in the spawned-ray offset
 VISIBLE = 0.1  # a branch this heavy or more counts for the footprint rule (its texture shows)
-FEW_WAVELENGTHS = 64  # unjittered samples per pixel below which a spectral render's colours shift
 
 # The layers of the image split by effect (parameter ``layers``), indices into LAYERS
 EMITTED, AMBIENT, DIRECT, REFLECTION, REFRACTION, PASSTHROUGH_LAYER = range(len(LAYERS))
@@ -451,29 +450,14 @@ def define():
             return effects
 
         def warn_of_fixed_wavelengths(self, scene):
-            """Say once that a spectral render with an unjittered sampler shifts its colours.
-
-            Mitsuba's SamplingIntegrator takes each camera ray's wavelengths from the sampler's
-            next 1D sample; unjittered (stratified, multijitter, orthogonal with jitter false:
-            the brief's scenes), that sample is the same spp values in every pixel, so every
-            pixel sees the same few wavelengths and the whole image takes their colour cast
-            (measured: stage 1's grey 0.6 floor renders (0.52, 0.58, 0.95) at 4 spp; brief.xml is
-            CIEDE2000 7.5 from its rgb render at 4 spp, 1.2 at 16, 0.6 at 64 -- as with jitter on,
-            the difference of spectral rendering itself: no warning from 64 spp on)."""
-            sensor = scene.sensors()[0] if scene.sensors() else None
-            if not mi.is_spectral or sensor is None or getattr(self, "_warned_of", None) == id(scene):
+            """Say once a scene that its spectral render shifts its colours
+            (`whitted.integrators.effects.fixed_wavelengths_warning`)."""
+            if getattr(self, "_warned_of", None) == id(scene):
                 return
-            sampler = sensor.sampler()
-            if "jitter = 0" in " ".join(str(sampler).split()) and sampler.sample_count() < FEW_WAVELENGTHS:
+            message = fixed_wavelengths_warning(scene)
+            if message:
                 self._warned_of = id(scene)  # (not the scene: it holds this integrator)
-                warnings.warn(
-                    f"a spectral render with the {sampler.class_name()}'s jitter off gives every "
-                    f"pixel the same {sampler.sample_count()} wavelength samples: its colours come "
-                    f"out shifted (CIEDE2000 7.5 at 4 spp on brief.xml); give the sampler "
-                    f'<boolean name="jitter" value="true"/>, or 64 spp or more',
-                    RuntimeWarning,
-                    stacklevel=2,
-                )
+                warnings.warn(message, RuntimeWarning, stacklevel=2)
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
             # Mitsuba's binding of Integrator.render enters this method a second time, from
