@@ -169,6 +169,7 @@ a bound on its iterations, and with one it generates invalid LLVM code for this 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
@@ -324,35 +325,33 @@ class ShadowWalk:
     light: mi.Point3f  # where the light is
 
 
+CARRIED = ("ray", "throughput", "depth", "cone", "layer")  # what a branch carries, lane by lane
+
+
+def carry(mask, source, target) -> None:
+    """Set every field a branch carries (`CARRIED`, and its ray-tree node) of ``target`` to
+    ``source``'s in lanes ``mask``: a Branch or a TreeWalk either side. A field that ``source``
+    does not carry (None: no footprints, no layers) is left as it is; the node (recorded walks
+    only: scalar, ``mask`` a bool) is taken where ``mask`` holds."""
+    for name in CARRIED:
+        value = getattr(source, name)
+        if value is not None:
+            setattr(target, name, dr.select(mask, value, getattr(target, name)))
+    if source.node is not None and mask:
+        target.node = source.node
+
+
 def keep(walk: TreeWalk, branch: Branch, where) -> None:
     """Push ``branch`` on the walk's stack of pending children, in lanes ``where``."""
     for k, slot in enumerate(walk.pending):
-        here = where & (walk.kept == k)
-        slot.ray = dr.select(here, branch.ray, slot.ray)
-        slot.throughput = dr.select(here, branch.throughput, slot.throughput)
-        slot.depth = dr.select(here, branch.depth, slot.depth)
-        if slot.cone is not None:
-            slot.cone = dr.select(here, branch.cone, slot.cone)
-        if slot.layer is not None:
-            slot.layer = dr.select(here, branch.layer, slot.layer)
-        if branch.node is not None and here:  # a recorded walk: scalar, `here` a bool
-            slot.node = branch.node
+        carry(where & (walk.kept == k), branch, slot)
     walk.kept += one_if(where)
 
 
 def resume(walk: TreeWalk, where) -> None:
     """In lanes ``where``, follow the last child kept instead, and pop it from the stack."""
     for k, slot in enumerate(walk.pending):
-        take = where & (walk.kept == k + 1)
-        walk.ray = dr.select(take, slot.ray, walk.ray)
-        walk.throughput = dr.select(take, slot.throughput, walk.throughput)
-        walk.depth = dr.select(take, slot.depth, walk.depth)
-        if slot.cone is not None:
-            walk.cone = dr.select(take, slot.cone, walk.cone)
-        if slot.layer is not None:
-            walk.layer = dr.select(take, slot.layer, walk.layer)
-        if slot.node is not None and take:
-            walk.node = slot.node
+        carry(where & (walk.kept == k + 1), slot, walk)
     walk.kept -= one_if(where)
 
 
@@ -952,17 +951,9 @@ def define():
 
 def chosen(mask, branch: Branch, other: Branch) -> Branch:
     """``branch`` in lanes ``mask``, ``other`` elsewhere."""
-    cone = None if branch.cone is None else dr.select(mask, branch.cone, other.cone)
-    layer = None if branch.layer is None else dr.select(mask, branch.layer, other.layer)
-    node = branch.node if (branch.node is not None and mask is True) else other.node
-    return Branch(
-        dr.select(mask, branch.ray, other.ray),
-        dr.select(mask, branch.throughput, other.throughput),
-        dr.select(mask, branch.depth, other.depth),
-        cone,
-        layer,
-        node,
-    )
+    result = dataclasses.replace(other)
+    carry(mask, branch, result)
+    return result
 
 
 def gathered(walk: TreeWalk, present: list, amount, at_first_hit: dict) -> None:
