@@ -45,8 +45,17 @@ def main() -> int:
 
     floors, rows = [], []
     with tempfile.TemporaryDirectory() as folder:
-        render = [sys.executable, "-m", "whitted", "render", args.scene, "--size", args.size, "-o",
-                  str(Path(folder) / "x.exr")]
+        render = [
+            sys.executable,
+            "-m",
+            "whitted",
+            "render",
+            args.scene,
+            "--size",
+            args.size,
+            "-o",
+            str(Path(folder) / "x.exr"),
+        ]
         timed(render)  # compiles the kernels into Dr.Jit's cache: the runs below are warm
         for _ in range(args.repeat):
             floors.append(timed([sys.executable, "-c", FLOOR])[0])
@@ -60,7 +69,7 @@ def main() -> int:
     outside = statistics.median(row["wall"] - row["compile"] - row["render"] for row in rows)
     print(f"{args.scene} at {args.size}, medians of {args.repeat} warm runs, each a fresh process\n")
     print("| what | seconds |\n|---|---|")
-    print(f"| floor: python -c \"{FLOOR}\" | {floor:.2f} |")
+    print(f'| floor: python -c "{FLOOR}" | {floor:.2f} |')
     print(f"| whitted render, wall | {median['wall']:.2f} |")
     print(f"| of it: load (parse, check, load into Mitsuba) | {median['load']:.2f} |")
     print(f"| of it: compile + render (the kernel) | {median['compile'] + median['render']:.2f} |")
