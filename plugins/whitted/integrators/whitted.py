@@ -450,12 +450,13 @@ def define():
 
         def warn_of_fixed_wavelengths(self, scene):
             """Say once a scene that its spectral render shifts its colours
-            (`whitted.integrators.effects.fixed_wavelengths_warning`)."""
-            if getattr(self, "_warned_of", None) == id(scene):
+            (`whitted.integrators.effects.fixed_wavelengths_warning`); the sampler is asked once a
+            scene, whatever the answer (its probe evaluates a small kernel)."""
+            if getattr(self, "_sampler_asked_of", None) == id(scene):
                 return
+            self._sampler_asked_of = id(scene)  # (not the scene: it holds this integrator)
             message = fixed_wavelengths_warning(scene)
             if message:
-                self._warned_of = id(scene)  # (not the scene: it holds this integrator)
                 warnings.warn(message, RuntimeWarning, stacklevel=2)
 
         def render(self, scene, sensor=0, seed=0, spp=0, develop=True, evaluate=True):
