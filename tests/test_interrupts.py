@@ -116,6 +116,38 @@ def test_ctrl_c_inside_the_render_call_is_exit_130_one_line_and_no_file(moment, 
     assert (out / "x.png").read_bytes() == b"an older png"
 
 
+def blocks_sigint(status: str) -> bool:
+    """Whether a /proc/PID/task/TID/status text says the thread has SIGINT blocked."""
+    mask = next(line.split()[1] for line in status.splitlines() if line.startswith("SigBlk:"))
+    return bool(int(mask, 16) & (1 << (signal.SIGINT - 1)))
+
+
+def test_no_thread_of_the_whitted_program_takes_sigint_but_its_own_and_ctrl_c_is_130(tmp_path):
+    """Inside the render call every thread of the process but one, Dr.Jit's and Mitsuba's
+    included, has SIGINT blocked, so no C handler runs (Mitsuba's binding's raises SIGINT again
+    after restoring a handler it saved); the one thread of ours that waits for it hands it to
+    Python's handler: a SIGINT from outside there ends the command at 130, one line, no file."""
+    out = tmp_path / "out"
+    out.mkdir()
+    args = ("render", cold_scene(tmp_path), "--size", "96x96", "--aa", "3", "-o", out / "x.exr")
+    command = StartedCommand(*args, cwd=tmp_path)
+    assert command.wait_for("integrator")
+    tasks = Path(f"/proc/{command.process.pid}/task")
+    statuses = {}
+    for task in tasks.iterdir():
+        try:
+            statuses[task.name] = (task / "status").read_text()
+        except OSError:
+            pass  # a thread that ended meanwhile
+    # The thread waiting in sigwait has SIGINT unblocked while it waits (the kernel lets through
+    # what it waits for); every other thread must have it blocked.
+    taking = [tid for tid, status in statuses.items() if not blocks_sigint(status)]
+    assert len(statuses) >= 3, statuses  # the main thread, ours, and Dr.Jit's at least
+    assert len(taking) == 1, (taking, sorted(statuses))
+    assert command.interrupt()
+    assert_interrupted(command.finish(), out, [])
+
+
 def test_ctrl_c_in_the_default_output_folder_removes_the_folder_it_made(tmp_path):
     scene = cold_scene(tmp_path)
     result = run("render", scene, "--size", "16x16", cwd=tmp_path, moment="write")

@@ -22,7 +22,7 @@ from pathlib import Path
 import mitsuba as mi
 
 from ..errors import WhittedError
-from ..interrupts import moment
+from ..interrupts import cancelled_by_ctrl_c, moment
 from ..plugin.classes import is_plugin
 from .lights import light_scale, scaled
 from .loading import load_into_mitsuba
@@ -88,7 +88,7 @@ def render_mitsuba(options: RenderOptions, progress=None):
     moment("render")
     strategy = STRATEGIES[options.strategy]
     try:
-        with kernel_history() as history, scaled(scene, scale):
+        with kernel_history() as history, scaled(scene, scale), cancelled_by_ctrl_c(integrator):
             sampled = strategy(scene, integrator, options, ours, spp, progress)
     except RuntimeError as exc:
         raise render_failure(exc, path) from None

@@ -82,15 +82,17 @@ def synopsis() -> list[str]:
     return lines + ["whitted --version"]
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, own_process: bool | None = None) -> int:
     """Run the command ``argv`` (None: the process's own arguments, as the ``whitted`` program;
-    its SIGINT is then left ignored when main returns, for the last moments of the process)."""
+    its SIGINT is then left ignored when main returns, for the last moments of the process).
+    ``own_process`` (default: whether ``argv`` is None): the command is the whole process, which
+    takes SIGINT on one thread of its own (`whitted.interrupts.install_interrupt_handler`)."""
     try:
         from ... import interrupts
         from ...images import atomic
         from . import running
 
-        previous = interrupts.install_interrupt_handler()
+        previous = interrupts.install_interrupt_handler(argv is None if own_process is None else own_process)
     except KeyboardInterrupt:  # before whitted's handler is there: Python's raised it
         return _interrupted()
     try:
@@ -156,7 +158,7 @@ def run_stage(script: str, argv: list[str] | None = None) -> int:
     command = ["render", str(scene), "-o", str(out)]
     command += ["--size", args.size] if args.size else []
     command += ["--variant", args.variant] if args.variant else []
-    status = main(command)
+    status = main(command, own_process=argv is None)
     if status != 0 and made and not any(out.iterdir()):
         out.rmdir()  # nothing rendered: no folder either
     return status
