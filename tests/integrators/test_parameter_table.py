@@ -4,7 +4,9 @@ with the table's type and default, and the reference engine reads the same ones.
 
 from __future__ import annotations
 
+import ast
 import re
+from pathlib import Path
 
 from whitted.scene.integrator_parameters import PARAMETERS
 
@@ -17,9 +19,11 @@ NAMES = [parameter.name for parameter in PARAMETERS]
 
 def docstring_rows() -> list[tuple[str, str, str]]:
     """(name, type, default) of each row of the integrator docstring's parameter table."""
-    import whitted.integrators.whitted as module
+    import whitted.integrators
 
-    table = module.__doc__.split(".. list-table::")[1].split("\n\n")[0]
+    # read from the file: the module defines its class for the active variant, set or not here
+    source = (Path(whitted.integrators.__file__).parent / "whitted.py").read_text()
+    table = ast.get_docstring(ast.parse(source)).split(".. list-table::")[1].split("\n\n")[0]
     rows = re.split(r"\n \* - ", table)[2:]  # the first is the header
     out = []
     for row in rows:

@@ -143,7 +143,7 @@ def test_point_in_shadow_gets_ambient_only(tmp_path, llvm):
 def test_a_resumed_branch_is_the_ray_that_was_kept_time_included(llvm):
     """keep pushes a child whole; resume brings back its origin, direction, time, throughput and
     depth, the last one kept first (it was rebuilt from origin and direction, time 0)."""
-    from whitted.integrators.whitted import Branch, TreeWalk, keep, resume
+    from whitted.integrators.tree import Branch, TreeWalk, keep, resume
 
     import drjit as dr
     import mitsuba as mi

@@ -14,8 +14,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
-import re
-import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -25,7 +23,9 @@ from ..scene import file as scenefile
 from ..scene.integrator_parameters import PARAMETERS
 from ..scene.shipped import resolve
 from .model import Camera, Conductor, Dielectric, Integrator, Passthrough, Phong, PointLight, Scene, Shape
+from .params import Params, describe, numbers
 from .textures import Bitmap, Checker3d, Constant, Planar, Spheremap
+from .transforms import coordinate_system, look_at, rotate, scale, translate
 
 INTEGRATOR_FIELDS = {field.name for field in dataclasses.fields(Integrator)}  # what the model keeps
 
@@ -56,189 +56,7 @@ IOR_BY_NAME = {  # Mitsuba's table of named indices of refraction
 }
 AXES = {"x": 0, "y": 1, "z": 2}
 
-# ---- Transforms --------------------------------------------------------------------------------
-
-
-def translate(v):
-    m = np.eye(4)
-    m[:3, 3] = v
-    return m
-
-
-def scale(v):
-    return np.diag([*np.broadcast_to(np.asarray(v, float), 3), 1.0])
-
-
-def rotate(axis, degrees):
-    """Right-handed rotation about a unit axis (Rodrigues)."""
-    x, y, z = axis
-    s, c = math.sin(math.radians(degrees)), math.cos(math.radians(degrees))
-    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
-    m = np.eye(4)
-    m[:3, :3] = c * np.eye(3) + s * k + (1 - c) * np.outer(axis, axis)
-    return m
-
-
-def coordinate_system(direction):
-    """The first tangent of Mitsuba's orthonormal basis around ``direction`` (Duff et al. 2017,
-    "Building an orthonormal basis, revisited"): the up vector it gives a lookat without one."""
-    n = direction / np.linalg.norm(direction)
-    sign = math.copysign(1.0, n[2])
-    a = -1.0 / (sign + n[2])
-    b = n[0] * n[1] * a
-    return np.array([1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]])
-
-
-def look_at(origin, target, up):
-    """Mitsuba's look_at: columns (left, up', dir, origin), so camera +x points to the image's left."""
-    direction = (target - origin) / np.linalg.norm(target - origin)
-    left = np.cross(up, direction)
-    left /= np.linalg.norm(left)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = left, np.cross(direction, left), direction, origin
-    return m
-
-
 # ---- The reader --------------------------------------------------------------------------------
-
-VALUE_TAGS = {"float", "integer", "boolean", "string", "rgb", "point", "vector", "transform"}
-OBJECT_TAGS = {"bsdf", "texture", "film", "sampler", "rfilter", "emitter"}
-
-
-def describe(elem) -> str:
-    attrs = "".join(f' {k}="{elem.get(k)}"' for k in ("type", "id", "name") if elem.get(k) is not None)
-    return f"<{elem.tag}{attrs}>"
-
-
-def numbers(text: str) -> list[float]:
-    return [float(x) for x in re.split(r"[,\s]+", text.strip()) if x]
-
-
-class Params:
-    """The children of one plugin element, taken by name; `done()` rejects whatever was not taken."""
-
-    def __init__(self, reader: Reader, elem):
-        self.reader, self.elem, self.objects = reader, elem, []
-        self.values: dict[str, ET.Element] = {}  # the value elements by name
-        self.taken: set[str | int] = set()  # names of values, indices of objects, read so far
-        for child in elem:
-            if child.tag in VALUE_TAGS:
-                name = child.get("name")
-                if not name or name in self.values:
-                    reader.fail(
-                        child, "needs a unique 'name' attribute" if not name else f"parameter '{name}' is given twice"
-                    )
-                self.values[name] = child
-            elif child.tag in OBJECT_TAGS:
-                self.objects.append((child.get("name", ""), child))
-            elif child.tag == "ref":
-                self.objects.append((child.get("name", ""), reader.target(child)))
-            else:
-                reader.fail(child, f"unsupported element inside {describe(elem)}")
-
-    def _take(self, name, tags):
-        child = self.values.get(name)
-        if child is not None:
-            if child.tag not in tags:
-                self.reader.fail(child, f"parameter '{name}' must be given as <{'> or <'.join(tags)}>")
-            self.taken.add(name)
-        return child
-
-    def _value(self, child):
-        if child.get("value") is None:
-            self.reader.fail(child, "needs a 'value' attribute")
-        return child.get("value")
-
-    def float(self, name, default, positive=False):
-        child = self._take(name, ("float", "integer"))
-        if child is None:
-            return default
-        try:
-            value = float(self._value(child))
-        except ValueError:
-            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not a number")
-        if not math.isfinite(value) or (positive and value <= 0):
-            self.reader.fail(child, f"parameter '{name}' must be {'> 0' if positive else 'finite'}")
-        return value
-
-    def integer(self, name, default, minimum=None, maximum=None):
-        child = self._take(name, ("integer",))
-        if child is None:
-            return default
-        try:
-            value = int(self._value(child))
-        except ValueError:
-            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not an integer")
-        if minimum is not None and value < minimum:
-            self.reader.fail(child, f"parameter '{name}' must be >= {minimum}")
-        if maximum is not None and value > maximum:
-            self.reader.fail(child, f"parameter '{name}' must be <= {maximum}")
-        return value
-
-    def boolean(self, name, default):
-        child = self._take(name, ("boolean",))
-        if child is None:
-            return default
-        text = self._value(child).strip().lower()
-        if text not in ("true", "false"):
-            self.reader.fail(child, f"parameter '{name}' must be true or false")
-        return text == "true"
-
-    def string(self, name, default, choices=None):
-        child = self._take(name, ("string",))
-        if child is None:
-            return default
-        text = self._value(child)
-        if choices is not None and text not in choices:
-            self.reader.fail(child, f"parameter '{name}': '{text}' is not one of {', '.join(choices)}")
-        return text
-
-    def rgb(self, name, default, unit=False):
-        child = self._take(name, ("rgb", "float"))
-        if child is None:
-            return np.broadcast_to(np.asarray(default, float), 3).copy()
-        try:
-            value = numbers(self._value(child))
-        except ValueError:
-            value = []
-        if len(value) not in (1, 3) or not all(map(math.isfinite, value)):
-            self.reader.fail(child, f"parameter '{name}': '{child.get('value')}' is not one or three numbers")
-        value = np.broadcast_to(np.asarray(value, float), 3).copy()
-        if unit and not ((value >= 0) & (value <= 1)).all():
-            self.reader.fail(child, f"parameter '{name}' must lie in [0, 1]")
-        return value
-
-    def point(self, name, default):
-        child = self._take(name, ("point", "vector"))
-        return np.asarray(default, float) if child is None else self.reader.vector(child, 0.0)
-
-    def transform(self, name):
-        child = self._take(name, ("transform",))
-        return np.eye(4) if child is None else self.reader.transform(child)
-
-    def texture(self, name, default, unit=False):
-        """An rgb/float value or a nested (or referenced) texture named `name`."""
-        for i, (obj_name, obj) in enumerate(self.objects):
-            if obj_name == name:
-                if obj.tag != "texture":
-                    self.reader.fail(obj, f"parameter '{name}' must be a texture, rgb or float")
-                self.taken.add(i)
-                return self.reader.texture(obj)
-        return Constant(self.rgb(name, default, unit=unit))
-
-    def nested(self, tag):
-        """All nested objects with this tag (any name), marked as taken."""
-        found = [(i, obj) for i, (_, obj) in enumerate(self.objects) if obj.tag == tag]
-        self.taken.update(i for i, _ in found)
-        return [obj for _, obj in found]
-
-    def done(self):
-        for name, child in self.values.items():
-            if name not in self.taken:
-                self.reader.fail(child, f"unsupported parameter of {describe(self.elem)} for the reference")
-        for i, (_, obj) in enumerate(self.objects):
-            if i not in self.taken:
-                self.reader.fail(obj, f"unsupported inside {describe(self.elem)}")
 
 
 class Reader:

@@ -59,76 +59,73 @@ import mitsuba as mi
 from ..plugin import params
 
 
-def define():
-    class Checker3d(mi.Texture):
-        __doc__ = __doc__
+class Checker3d(mi.Texture):
+    __doc__ = __doc__
 
-        def __init__(self, props):
-            super().__init__(props)
-            self.color0 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color0", 0.0)))
-            self.color1 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color1", [0.8, 0.0, 0.8])))
-            self.axis_a, self.axis_b = params.axes(props, "checker3d", "axes", "yz")
-            self.scale = params.opaque(
-                mi.Float(params.number(props, "checker3d", "scale", 1.0, minimum=0.0, exclusive=True))
-            )
-            self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
-            params.reject_unknown(props, "checker3d")
-            self._spectra = (params.Upsampled(self.color0), params.Upsampled(self.color1))
-            self._accepted = params.Accepted(self, ("color0", "color1", "scale"))
+    def __init__(self, props):
+        super().__init__(props)
+        self.color0 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color0", 0.0)))
+        self.color1 = params.opaque(mi.Color3f(params.colour(props, "checker3d", "color1", [0.8, 0.0, 0.8])))
+        self.axis_a, self.axis_b = params.axes(props, "checker3d", "axes", "yz")
+        self.scale = params.opaque(
+            mi.Float(params.number(props, "checker3d", "scale", 1.0, minimum=0.0, exclusive=True))
+        )
+        self.rounding = params.choice(props, "checker3d", "rounding", "trunc", ("trunc", "floor"))
+        params.reject_unknown(props, "checker3d")
+        self._spectra = (params.Upsampled(self.color0), params.Upsampled(self.color1))
+        self._accepted = params.Accepted(self, ("color0", "color1", "scale"))
 
-        def odd(self, p):
-            """True where the cell index sum at world points p is odd (colour1)."""
-            round_cell = dr.trunc if self.rounding == "trunc" else dr.floor
-            index = round_cell(p[self.axis_a] / self.scale) + round_cell(p[self.axis_b] / self.scale)
-            # The parity of a float integer, exact below 2^24 and free of int overflow.
-            return dr.abs(index - 2.0 * dr.floor(0.5 * index)) > 0.5
+    def odd(self, p):
+        """True where the cell index sum at world points p is odd (colour1)."""
+        round_cell = dr.trunc if self.rounding == "trunc" else dr.floor
+        index = round_cell(p[self.axis_a] / self.scale) + round_cell(p[self.axis_b] / self.scale)
+        # The parity of a float integer, exact below 2^24 and free of int overflow.
+        return dr.abs(index - 2.0 * dr.floor(0.5 * index)) > 0.5
 
-        def eval(self, si, active=True):
-            first, second = self._spectra
-            return dr.select(self.odd(si.p), second.of(self.color1, si), first.of(self.color0, si))
+    def eval(self, si, active=True):
+        first, second = self._spectra
+        return dr.select(self.odd(si.p), second.of(self.color1, si), first.of(self.color0, si))
 
-        def eval_3(self, si, active=True):
-            return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
+    def eval_3(self, si, active=True):
+        return dr.select(self.odd(si.p), mi.Color3f(self.color1), mi.Color3f(self.color0))
 
-        def footprint_rate(self, si, footprint):
-            """Cells that a footprint of this world size covers (`whitted.plugin.footprint`)."""
-            return footprint / self.scale
+    def footprint_rate(self, si, footprint):
+        """Cells that a footprint of this world size covers (`whitted.plugin.footprint`)."""
+        return footprint / self.scale
 
-        def eval_1(self, si, active=True):
-            # the mean of the RGB (the same number in the rgb and spectral variants), mono's luminance
-            return dr.mean(self.eval(si, active) if mi.is_monochromatic or mi.is_rgb else self.eval_3(si, active))
+    def eval_1(self, si, active=True):
+        # the mean of the RGB (the same number in the rgb and spectral variants), mono's luminance
+        return dr.mean(self.eval(si, active) if mi.is_monochromatic or mi.is_rgb else self.eval_3(si, active))
 
-        def mean(self):
-            if mi.is_monochromatic:
-                return 0.5 * params.scalar_of(mi.luminance(self.color0 + self.color1))
-            return 0.5 * params.scalar_of(dr.mean(self.color0 + self.color1))
+    def mean(self):
+        if mi.is_monochromatic:
+            return 0.5 * params.scalar_of(mi.luminance(self.color0 + self.color1))
+        return 0.5 * params.scalar_of(dr.mean(self.color0 + self.color1))
 
-        def is_spatially_varying(self):
-            return True
+    def is_spatially_varying(self):
+        return True
 
-        def traverse(self, callback):
-            callback.put("color0", self.color0, mi.ParamFlags.Differentiable)
-            callback.put("color1", self.color1, mi.ParamFlags.Differentiable)
-            callback.put("scale", self.scale, mi.ParamFlags.Differentiable | mi.ParamFlags.Discontinuous)
+    def traverse(self, callback):
+        callback.put("color0", self.color0, mi.ParamFlags.Differentiable)
+        callback.put("color1", self.color1, mi.ParamFlags.Differentiable)
+        callback.put("scale", self.scale, mi.ParamFlags.Differentiable | mi.ParamFlags.Discontinuous)
 
-        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
-            named = params.who(self, "checker3d")
+    def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
+        named = params.who(self, "checker3d")
 
-            def check():  # the constructor's rules
-                params.check_colour(named, "color0", self.color0)
-                params.check_colour(named, "color1", self.color1)
-                params.check_number(named, "scale", self.scale, minimum=0.0, exclusive=True)
+        def check():  # the constructor's rules
+            params.check_colour(named, "color0", self.color0)
+            params.check_colour(named, "color1", self.color1)
+            params.check_number(named, "scale", self.scale, minimum=0.0, exclusive=True)
 
-            self._accepted.update(named, check)
-            for value in (self.color0, self.color1, self.scale):
-                params.opaque(value)
-            for spectrum, value in zip(self._spectra, (self.color0, self.color1)):
-                spectrum.refresh(value)
+        self._accepted.update(named, check)
+        for value in (self.color0, self.color1, self.scale):
+            params.opaque(value)
+        for spectrum, value in zip(self._spectra, (self.color0, self.color1)):
+            spectrum.refresh(value)
 
-        def to_string(self):
-            return (
-                f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
-                f"rounding={self.rounding}, color0={list(self.color0)}, color1={list(self.color1)}]"
-            )
-
-    return Checker3d
+    def to_string(self):
+        return (
+            f"Checker3d[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, scale={self.scale}, "
+            f"rounding={self.rounding}, color0={list(self.color0)}, color1={list(self.color1)}]"
+        )

@@ -59,75 +59,72 @@ import drjit as dr
 import mitsuba as mi
 
 from ..plugin import footprint, params
-from . import mapping
+from .mapping import ImageMapping
 
 
-def define():
-    class Planar(mapping.define()):
-        __doc__ = __doc__
+class Planar(ImageMapping):
+    __doc__ = __doc__
 
-        def __init__(self, props):
-            super().__init__(props)
-            self.axis_a, self.axis_b = params.axes(props, "planar", "axes", "xz")
-            lo = props.get("min", mi.ScalarPoint3f(0, 0, 0)) if "min" in props else [0, 0]
-            hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if "max" in props else [1, 1]
-            self.min = params.opaque(mi.Point2f(float(lo[0]), float(lo[1])))  # (a1, b1)
-            self.max = params.opaque(mi.Point2f(float(hi[0]), float(hi[1])))  # (a2, b2)
-            self.image = params.image(props, "planar")
-            self._check_range()
-            params.reject_unknown(props, "planar")
-            self._accepted = params.Accepted(self, ("min", "max"), (("image", "data"),))
+    def __init__(self, props):
+        super().__init__(props)
+        self.axis_a, self.axis_b = params.axes(props, "planar", "axes", "xz")
+        lo = props.get("min", mi.ScalarPoint3f(0, 0, 0)) if "min" in props else [0, 0]
+        hi = props.get("max", mi.ScalarPoint3f(1, 1, 0)) if "max" in props else [1, 1]
+        self.min = params.opaque(mi.Point2f(float(lo[0]), float(lo[1])))  # (a1, b1)
+        self.max = params.opaque(mi.Point2f(float(hi[0]), float(hi[1])))  # (a2, b2)
+        self.image = params.image(props, "planar")
+        self._check_range()
+        params.reject_unknown(props, "planar")
+        self._accepted = params.Accepted(self, ("min", "max"), (("image", "data"),))
 
-        def _check_range(self, named="planar"):
-            lo, hi = self.corners()
-            for name, corner in (("min", lo), ("max", hi)):
-                if not all(math.isfinite(v) for v in corner):
-                    params.fail(named, name, f"must be finite, got ({corner[0]}, {corner[1]})")
-            if not (hi[0] != lo[0] and hi[1] != lo[1]):
-                params.fail(
-                    named,
-                    "max",
-                    f"must differ from 'min' in both coordinates (min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))",
-                )
-            width, height = footprint.resolution(self.image)
-            self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
+    def _check_range(self, named="planar"):
+        lo, hi = self.corners()
+        for name, corner in (("min", lo), ("max", hi)):
+            if not all(math.isfinite(v) for v in corner):
+                params.fail(named, name, f"must be finite, got ({corner[0]}, {corner[1]})")
+        if not (hi[0] != lo[0] and hi[1] != lo[1]):
+            params.fail(
+                named,
+                "max",
+                f"must differ from 'min' in both coordinates (min = ({lo[0]}, {lo[1]}), max = ({hi[0]}, {hi[1]}))",
+            )
+        width, height = footprint.resolution(self.image)
+        self.texels_per_unit = max(width / abs(hi[0] - lo[0]), height / abs(hi[1] - lo[1]))
 
-        def footprint_rate(self, si, reach):
-            """Texels that a footprint of this world size covers (`whitted.plugin.footprint`)."""
-            return reach * self.texels_per_unit
+    def footprint_rate(self, si, reach):
+        """Texels that a footprint of this world size covers (`whitted.plugin.footprint`)."""
+        return reach * self.texels_per_unit
 
-        def corners(self):
-            """((a1, b1), (a2, b2)) as Python floats."""
-            return tuple(tuple(params.scalar_of(point[i]) for i in range(2)) for point in (self.min, self.max))
+    def corners(self):
+        """((a1, b1), (a2, b2)) as Python floats."""
+        return tuple(tuple(params.scalar_of(point[i]) for i in range(2)) for point in (self.min, self.max))
 
-        def uv(self, p):
-            """The brief's (s, t) at world points p."""
-            s = (p[self.axis_a] - self.min.x) * dr.rcp(self.max.x - self.min.x)
-            t = (p[self.axis_b] - self.min.y) * dr.rcp(self.max.y - self.min.y)
-            return mi.Point2f(s, t)
+    def uv(self, p):
+        """The brief's (s, t) at world points p."""
+        s = (p[self.axis_a] - self.min.x) * dr.rcp(self.max.x - self.min.x)
+        t = (p[self.axis_b] - self.min.y) * dr.rcp(self.max.y - self.min.y)
+        return mi.Point2f(s, t)
 
-        def st(self, si):
-            return self.uv(si.p)
+    def st(self, si):
+        return self.uv(si.p)
 
-        def traverse(self, callback):
-            callback.put("min", self.min, mi.ParamFlags.Differentiable)
-            callback.put("max", self.max, mi.ParamFlags.Differentiable)
-            callback.put("image", self.image, mi.ParamFlags.Differentiable)
+    def traverse(self, callback):
+        callback.put("min", self.min, mi.ParamFlags.Differentiable)
+        callback.put("max", self.max, mi.ParamFlags.Differentiable)
+        callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
-        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
-            named = params.who(self, "planar")
+    def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
+        named = params.who(self, "planar")
 
-            def check():
-                self._check_range(named)
-                params.check_image(named, "image", self.image)
+        def check():
+            self._check_range(named)
+            params.check_image(named, "image", self.image)
 
-            self._accepted.update(named, check)
-            self._check_range(named)  # the texels per unit of the values kept
-            for value in (self.min, self.max):
-                params.opaque(value)
+        self._accepted.update(named, check)
+        self._check_range(named)  # the texels per unit of the values kept
+        for value in (self.min, self.max):
+            params.opaque(value)
 
-        def to_string(self):
-            lo, hi = self.corners()
-            return f"Planar[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, min={lo}, max={hi}, image={self.image}]"
-
-    return Planar
+    def to_string(self):
+        lo, hi = self.corners()
+        return f"Planar[axes={'xyz'[self.axis_a]}{'xyz'[self.axis_b]}, min={lo}, max={hi}, image={self.image}]"

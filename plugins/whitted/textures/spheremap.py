@@ -46,53 +46,50 @@ import drjit as dr
 import mitsuba as mi
 
 from ..plugin import footprint, params
-from . import mapping
+from .mapping import ImageMapping
 
 
-def define():
-    class Spheremap(mapping.define()):
-        __doc__ = __doc__
+class Spheremap(ImageMapping):
+    __doc__ = __doc__
 
-        def __init__(self, props):
-            super().__init__(props)
-            # s = 0 and s = 1 (n.x = -1 and +1) are opposite sides of the sphere: a filename's
-            # image is read with wrap_mode "clamp", so that n.x = 1 does not blend in column 0.
-            self.image = params.image(props, "spheremap", wrap_mode="clamp")
-            self.texels = footprint.resolution(self.image)
-            params.reject_unknown(props, "spheremap")
-            self._accepted = params.Accepted(self, (), (("image", "data"),))
+    def __init__(self, props):
+        super().__init__(props)
+        # s = 0 and s = 1 (n.x = -1 and +1) are opposite sides of the sphere: a filename's
+        # image is read with wrap_mode "clamp", so that n.x = 1 does not blend in column 0.
+        self.image = params.image(props, "spheremap", wrap_mode="clamp")
+        self.texels = footprint.resolution(self.image)
+        params.reject_unknown(props, "spheremap")
+        self._accepted = params.Accepted(self, (), (("image", "data"),))
 
-        @staticmethod
-        def uv(n):
-            """The brief's (s, t) for unit normals n."""
-            # Clamp before asin: |n.x| may exceed 1 by rounding, and asin(1 + 1e-7) is NaN.
-            s = dr.asin(dr.clip(n.x, -1.0, 1.0)) / dr.pi + 0.5
-            t = dr.asin(dr.clip(n.y, -1.0, 1.0)) / dr.pi + 0.5
-            return mi.Point2f(s, t)
+    @staticmethod
+    def uv(n):
+        """The brief's (s, t) for unit normals n."""
+        # Clamp before asin: |n.x| may exceed 1 by rounding, and asin(1 + 1e-7) is NaN.
+        s = dr.asin(dr.clip(n.x, -1.0, 1.0)) / dr.pi + 0.5
+        t = dr.asin(dr.clip(n.y, -1.0, 1.0)) / dr.pi + 0.5
+        return mi.Point2f(s, t)
 
-        def footprint_rate(self, si, reach):
-            """Texels that a footprint of this world size covers (`whitted.plugin.footprint`): on a
-            sphere of curvature k the normal turns k reach radians, and s = asin(n.x) / pi
-            stretches a turn of n.x by 1 / (pi sqrt(1 - n.x^2)); likewise t with n.y."""
-            turn = reach * footprint.curvature(si)
-            n = si.sh_frame.n
-            # 1 - n^2 clamped away from 0: at n.x = +-1 the stretch is unbounded (one texel)
-            stretch_s = self.texels[0] * dr.inv_pi * dr.rsqrt(dr.maximum(1.0 - dr.square(n.x), 1e-4))
-            stretch_t = self.texels[1] * dr.inv_pi * dr.rsqrt(dr.maximum(1.0 - dr.square(n.y), 1e-4))
-            return turn * dr.maximum(stretch_s, stretch_t)
+    def footprint_rate(self, si, reach):
+        """Texels that a footprint of this world size covers (`whitted.plugin.footprint`): on a
+        sphere of curvature k the normal turns k reach radians, and s = asin(n.x) / pi
+        stretches a turn of n.x by 1 / (pi sqrt(1 - n.x^2)); likewise t with n.y."""
+        turn = reach * footprint.curvature(si)
+        n = si.sh_frame.n
+        # 1 - n^2 clamped away from 0: at n.x = +-1 the stretch is unbounded (one texel)
+        stretch_s = self.texels[0] * dr.inv_pi * dr.rsqrt(dr.maximum(1.0 - dr.square(n.x), 1e-4))
+        stretch_t = self.texels[1] * dr.inv_pi * dr.rsqrt(dr.maximum(1.0 - dr.square(n.y), 1e-4))
+        return turn * dr.maximum(stretch_s, stretch_t)
 
-        def st(self, si):
-            return self.uv(si.sh_frame.n)  # (s, t) = (1/2, 1) is the image's top: the +y pole
+    def st(self, si):
+        return self.uv(si.sh_frame.n)  # (s, t) = (1/2, 1) is the image's top: the +y pole
 
-        def traverse(self, callback):
-            callback.put("image", self.image, mi.ParamFlags.Differentiable)
+    def traverse(self, callback):
+        callback.put("image", self.image, mi.ParamFlags.Differentiable)
 
-        def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
-            named = params.who(self, "spheremap")
-            self._accepted.update(named, lambda: params.check_image(named, "image", self.image))
-            self.texels = footprint.resolution(self.image)
+    def parameters_changed(self, keys=[]):  # noqa: B006  (Mitsuba's signature)
+        named = params.who(self, "spheremap")
+        self._accepted.update(named, lambda: params.check_image(named, "image", self.image))
+        self.texels = footprint.resolution(self.image)
 
-        def to_string(self):
-            return f"Spheremap[image={self.image}]"
-
-    return Spheremap
+    def to_string(self):
+        return f"Spheremap[image={self.image}]"

@@ -54,35 +54,7 @@ def add_parser(commands, name: str, summary: str) -> argparse.ArgumentParser:
     render.add_argument(
         "--aa", type=int, metavar="N", help="n: n x n supersampling at the sub-cell centres (spp = n^2, n at most 64)"
     )
-    render.add_argument(
-        "--adaptive",
-        type=float,
-        metavar="T",
-        help="adaptive supersampling: 1 ray per pixel, then n x n (--aa N, default the "
-        "scene's or 4) where a pixel's sRGB colour differs from a neighbour's by more "
-        "than T (0 refines all)",
-    )
-    render.add_argument(
-        "--recurse",
-        type=float,
-        metavar="T2",
-        help="with --adaptive: once more inside refined pixels, 2x2 rays in each sub-cell "
-        "that differs from a neighbouring one by more than T2",
-    )
-    render.add_argument(
-        "--corners",
-        type=int,
-        metavar="D",
-        help="with --adaptive: Whitted's own scheme, rays at shared pixel corners, "
-        "cells split where their corners differ by more than T, D levels (2: a "
-        "4x4 equivalent, 3: 8x8)",
-    )
-    render.add_argument(
-        "--footprints",
-        action="store_true",
-        help="with --adaptive: also refine where a pixel's footprint covers more than "
-        "one texture cell or texel (the aliasing no comparison of rays sees)",
-    )
+    add_adaptive(render)
     render.add_argument(
         "--max-depth", type=int, metavar="D", help="surface interactions per branch (overrides max_depth)"
     )
@@ -119,6 +91,39 @@ def add_parser(commands, name: str, summary: str) -> argparse.ArgumentParser:
         "OUT.layers.png shows them (the whitted integrator, uniform sampling)",
     )
     return render
+
+
+def add_adaptive(render: argparse.ArgumentParser) -> None:
+    """The options of adaptive supersampling: --adaptive and what refines it."""
+    render.add_argument(
+        "--adaptive",
+        type=float,
+        metavar="T",
+        help="adaptive supersampling: 1 ray per pixel, then n x n (--aa N, default the "
+        "scene's or 4) where a pixel's sRGB colour differs from a neighbour's by more "
+        "than T (0 refines all)",
+    )
+    render.add_argument(
+        "--recurse",
+        type=float,
+        metavar="T2",
+        help="with --adaptive: once more inside refined pixels, 2x2 rays in each sub-cell "
+        "that differs from a neighbouring one by more than T2",
+    )
+    render.add_argument(
+        "--corners",
+        type=int,
+        metavar="D",
+        help="with --adaptive: Whitted's own scheme, rays at shared pixel corners, "
+        "cells split where their corners differ by more than T, D levels (2: a "
+        "4x4 equivalent, 3: 8x8)",
+    )
+    render.add_argument(
+        "--footprints",
+        action="store_true",
+        help="with --adaptive: also refine where a pixel's footprint covers more than "
+        "one texture cell or texel (the aliasing no comparison of rays sees)",
+    )
 
 
 def outputs(scenes: list[str], output: str | None):
