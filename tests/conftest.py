@@ -150,7 +150,13 @@ class StartedCommand:
         return True
 
     def finish(self) -> subprocess.CompletedProcess:
-        stdout, stderr = self.process.communicate(timeout=self.timeout)
+        """Wait for the end (a command past ``timeout`` is killed, then the test fails)."""
+        try:
+            stdout, stderr = self.process.communicate(timeout=self.timeout)
+        except subprocess.TimeoutExpired:
+            self.process.kill()  # no render left running after its test
+            self.process.communicate()
+            raise
         self.reached += self.reported.read().split()
         self.reported.close()
         return subprocess.CompletedProcess(self.process.args, self.process.returncode, stdout, stderr)
